@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(mops VERSION 0.1.0 LANGUAGES CXX)
+
+# One tree, one set of flags for the host and every plugin (style.md §3).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(MOPS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MOPS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+# The build tree mirrors the install tree, so the host finds its plugins the same way in both:
+#   bin/mops, lib/libmops_framework.so, lib/mops/plugins/*.so, share/mops/configs
+include(GNUInstallDirs)
+set(MOPS_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/mops/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(MOPS_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/${MOPS_PLUGIN_SUBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# g++ 12 reports false -Wrestrict positives inside libstdc++ string code (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(MopsPlugin)
+
+add_subdirectory(framework)
+add_subdirectory(optimizers)
+
+if(MOPS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MOPS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/configs")

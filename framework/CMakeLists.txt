@@ -1,0 +1,36 @@
+configure_file(include/mops/version.hpp.in "${PROJECT_BINARY_DIR}/generated/include/mops/version.hpp" @ONLY)
+
+add_library(mops_framework SHARED
+  src/config_node.cpp
+  src/error.cpp
+  src/evaluation.cpp
+  src/experiment.cpp
+  src/interfaces.cpp
+  src/log.cpp
+  src/optimizer.cpp
+  src/options.cpp
+  src/plugin.cpp
+  src/registry.cpp
+  src/rng.cpp
+  src/run_record.cpp
+  src/runner.cpp
+  src/suggest.cpp
+  src/test_functions.cpp
+)
+add_library(mops::framework ALIAS mops_framework)
+target_include_directories(mops_framework PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+  "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+# std::filesystem in Boost.DLL's API (no Boost.Filesystem); part of the plugin ABI, hence PUBLIC.
+target_compile_definitions(mops_framework PUBLIC BOOST_DLL_USE_STD_FS)
+target_link_libraries(mops_framework
+  PUBLIC Boost::headers ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+set_target_properties(mops_framework PROPERTIES OUTPUT_NAME mops_framework VERSION ${PROJECT_VERSION} SOVERSION 0)
+install(TARGETS mops_framework LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+
+find_package(CLI11 REQUIRED)
+add_executable(mops cli/main.cpp cli/bench.cpp)
+target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

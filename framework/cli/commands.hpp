@@ -1,0 +1,24 @@
+// Subcommands of the mops CLI that live in their own files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace mops::cli {
+
+/// Global flags every subcommand understands.
+struct GlobalFlags {
+  std::vector<std::string> plugin_dirs;  ///< --plugin-path, searched before the defaults
+  bool verbose = false;
+  bool quiet = false;
+};
+
+/// Registers `mops bench …` on `app`; the callback runs it and sets `*exit_code`.
+void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
+
+/// The plugin search path: --plugin-path directories, then $MOPS_PLUGIN_PATH and the default.
+std::vector<std::string> SearchPath(const GlobalFlags& flags);
+
+}  // namespace mops::cli

@@ -1,0 +1,216 @@
+// The mops command line: plugins, describe, validate, run, bench.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "commands.hpp"
+#include "mops/error.hpp"
+#include "mops/experiment.hpp"
+#include "mops/log.hpp"
+#include "mops/registry.hpp"
+#include "mops/runner.hpp"
+#include "mops/suggest.hpp"
+
+namespace mops::cli {
+namespace fs = std::filesystem;
+
+std::vector<std::string> SearchPath(const GlobalFlags& flags) {
+  std::vector<std::string> dirs = flags.plugin_dirs;
+  for (const fs::path& p : PluginRegistry::DefaultSearchPath()) dirs.push_back(p.string());
+  return dirs;
+}
+
+namespace {
+
+PluginRegistry LoadRegistry(const GlobalFlags& flags) {
+  std::vector<fs::path> dirs;
+  for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
+  return PluginRegistry::Scan(dirs);
+}
+
+std::string Pad(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
+}
+
+int Plugins(const GlobalFlags& flags, const std::string& kind_filter) {
+  std::optional<PluginKind> only;
+  if (!kind_filter.empty()) {
+    only = ParsePluginKind(kind_filter);
+    if (!only) {
+      std::vector<std::string> kinds;
+      for (PluginKind k : AllPluginKinds()) kinds.emplace_back(PluginKindName(k));
+      std::cerr << "error: unknown plugin kind '" << kind_filter << "'; kinds: " << JoinNames(kinds) << "."
+                << DidYouMean(kind_filter, kinds) << "\n";
+      return 2;
+    }
+  }
+  const PluginRegistry registry = LoadRegistry(flags);
+  for (PluginKind kind : AllPluginKinds()) {
+    if (only && kind != *only) continue;
+    std::cout << PluginKindName(kind) << "\n";
+    bool any = false;
+    for (const PluginEntry& e : registry.plugins()) {
+      if (e.info->kind != kind) continue;
+      any = true;
+      std::string name = e.info->name;
+      if (!e.info->environment.empty()) name += " (" + e.info->environment + ")";
+      if (!registry.Has(kind, e.info->name)) name += " [DUPLICATE]";
+      std::cout << "  " << Pad(name, 22) << Pad(e.info->description, 58) << e.library_path.string() << "\n";
+    }
+    if (!any) std::cout << "  (none)\n";
+  }
+  bool header = false;
+  for (const LoadProblem& p : registry.problems()) {
+    if (p.severity == LoadProblem::Severity::kDebug && !flags.verbose) continue;
+    if (only && !p.kind.empty() && p.kind != PluginKindName(*only)) continue;
+    if (!header) std::cout << "problems\n";
+    header = true;
+    const char* level = p.severity == LoadProblem::Severity::kError     ? "error"
+                        : p.severity == LoadProblem::Severity::kWarning ? "warning"
+                                                                        : "debug";
+    std::cout << "  [" << level << "] " << p.library_path.string() << ": " << p.message << "\n";
+  }
+  std::cout << "searched: ";
+  for (std::size_t i = 0; i < registry.directories().size(); ++i) {
+    std::cout << (i ? ":" : "") << registry.directories()[i].string();
+  }
+  std::cout << "\n";
+  return 0;
+}
+
+void PrintSchema(const OptionsSchema& schema, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  for (const OptionSpec& f : schema.fields) {
+    std::string def = f.required ? "(required)" : f.default_text;
+    if (f.type == OptionType::kSection) def = "";
+    std::cout << pad << Pad(f.name, 20) << Pad(f.TypeText(), 16) << Pad(def, 14) << Pad(f.RangeText(), 20)
+              << f.description << "\n";
+    if (f.type == OptionType::kSection && f.section) PrintSchema(*f.section, indent + 2);
+  }
+}
+
+int Describe(const GlobalFlags& flags, const std::string& id) {
+  const std::size_t slash = id.find('/');
+  if (slash == std::string::npos) {
+    std::cerr << "error: name the plugin as <kind>/<name>, e.g. optimizer/cmaes\n";
+    return 2;
+  }
+  const std::optional<PluginKind> kind = ParsePluginKind(id.substr(0, slash));
+  if (!kind) {
+    std::cerr << "error: unknown plugin kind '" << id.substr(0, slash) << "'\n";
+    return 2;
+  }
+  const PluginRegistry registry = LoadRegistry(flags);
+  const PluginEntry& e = registry.Find(*kind, id.substr(slash + 1));
+  std::cout << PluginKindName(*kind) << "/" << e.info->name << ": " << e.info->description << "\n";
+  if (!e.info->environment.empty()) std::cout << "environment: " << e.info->environment << "\n";
+  std::cout << "library: " << e.library_path.string() << "\n";
+  std::cout << "fingerprint: " << e.fingerprint << "\n";
+  if (e.info->schema->fields.empty()) {
+    std::cout << "options: (none)\n";
+    return 0;
+  }
+  std::cout << "options:\n";
+  std::cout << "  " << Pad("name", 20) << Pad("type", 16) << Pad("default", 14) << Pad("allowed", 20)
+            << "description\n";
+  PrintSchema(*e.info->schema, 2);
+  return 0;
+}
+
+int Validate(const GlobalFlags& flags, const std::string& file, const std::vector<std::string>& override_texts) {
+  const PluginRegistry registry = LoadRegistry(flags);
+  const std::vector<Override> overrides = ParseOverrides(override_texts);
+  const ConfigNode root = LoadYamlFile(file);
+  if (IsSweepFile(root)) {
+    const Sweep sweep = LoadSweep(file);
+    const std::vector<Experiment> runs = ValidateSweep(sweep, overrides, registry);
+    std::cout << "ok: sweep '" << sweep.name << "' (" << runs.size() << " runs of " << sweep.base.string()
+              << ") is valid\n";
+    return 0;
+  }
+  const Experiment e = ValidateExperiment(ComposeExperiment(file, overrides), registry);
+  std::cout << "ok: experiment '" << e.settings.name << "' (method " << e.settings.method;
+  for (const auto& [kind, sel] : e.plugins) std::cout << ", " << PluginKindName(kind) << " " << sel.name;
+  std::cout << ") is valid\n";
+  if (flags.verbose) std::cout << ToYaml(e.resolved);
+  return 0;
+}
+
+int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std::string>& override_texts,
+        const std::string& out, const std::string& command_line) {
+  const PluginRegistry registry = LoadRegistry(flags);
+  const Experiment e = ValidateExperiment(ComposeExperiment(file, ParseOverrides(override_texts)), registry);
+  const RunOutcome outcome = RunExperiment(e, registry, RunRequest{out, command_line});
+  std::cout << outcome.directory.string() << std::endl;
+  return 0;
+}
+
+}  // namespace
+}  // namespace mops::cli
+
+int main(int argc, char** argv) {
+  using namespace mops;
+  using namespace mops::cli;
+  CLI::App app{"mops: meta-optimisation and program search for task and motion planning"};
+  app.require_subcommand(1);
+  GlobalFlags flags;
+  app.add_option("--plugin-path", flags.plugin_dirs, "Extra plugin directory (searched first; repeatable)");
+  app.add_flag("-v,--verbose", flags.verbose, "Debug messages (e.g. files skipped by the plugin loader)");
+  app.add_flag("-q,--quiet", flags.quiet, "Errors only, no progress line");
+  int exit_code = 0;
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+
+  auto guarded = [&](auto&& body) {
+    return [&, body] {
+      SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
+      try {
+        exit_code = body();
+      } catch (const ConfigError& e) {
+        std::cerr << "error: invalid configuration\n" << e.what() << "\n";
+        exit_code = 2;
+      } catch (const PluginError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        exit_code = 2;
+      } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        exit_code = 1;
+      }
+    };
+  };
+
+  std::string kind;
+  CLI::App* plugins = app.add_subcommand("plugins", "List every plugin found, by kind, with its library");
+  plugins->add_option("--kind", kind, "Only this kind (llm, optimizer, solver, simulator, environment, task)");
+  plugins->callback(guarded([&] { return Plugins(flags, kind); }));
+
+  std::string id;
+  CLI::App* describe = app.add_subcommand("describe", "Show a plugin's options: type, default, range, description");
+  describe->add_option("plugin", id, "<kind>/<name>, e.g. optimizer/cmaes")->required();
+  describe->callback(guarded([&] { return Describe(flags, id); }));
+
+  std::string file;
+  std::vector<std::string> overrides;
+  CLI::App* validate = app.add_subcommand("validate", "Compose and validate an experiment or a whole sweep");
+  validate->add_option("config", file, "Experiment or sweep YAML file")->required()->check(CLI::ExistingFile);
+  validate->add_option("overrides", overrides, "key.path=value overrides");
+  validate->callback(guarded([&] { return Validate(flags, file, overrides); }));
+
+  std::string out;
+  CLI::App* run = app.add_subcommand("run", "Run an experiment; prints its run directory");
+  run->add_option("config", file, "Experiment YAML file")->required()->check(CLI::ExistingFile);
+  run->add_option("overrides", overrides, "key.path=value overrides");
+  run->add_option("--out", out, "Run directory (default: runs/<name>/<time>_seed<seed>)");
+  run->callback(guarded([&] { return Run(flags, file, overrides, out, command_line); }));
+
+  AddBenchCommand(app, flags, &exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exit_code;
+}

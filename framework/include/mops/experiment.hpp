@@ -1,0 +1,160 @@
+// Experiments: Hydra-style composition (config groups + experiment deltas + command-line
+// overrides), strict validation against the plugins' schemas, and sweeps.
+//
+//   configs/<group>/<preset>.yaml   plugin: cmaes            (group = llm, optimizer, solver,
+//                                   options: {sigma0: 0.01}   simulator, environment, task)
+//   configs/experiments/x.yaml      defaults: {optimizer: cmaes}
+//                                   seed: 1
+//                                   optimizer: {options: {sigma0: 0.05}}
+//   command line                    optimizer=hill_climbing optimizer.options.step=0.1 seed=3
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mops/config_node.hpp"
+#include "mops/options.hpp"
+#include "mops/plugin.hpp"
+
+namespace mops {
+
+class PluginRegistry;
+
+/// The config groups; each is also the experiment key of one plugin kind.
+const std::vector<std::string>& ConfigGroups();
+std::optional<PluginKind> KindOfGroup(std::string_view group);
+
+/// One `key.path=value` override, from the command line or from a sweep axis.
+struct Override {
+  std::vector<std::string> path;  ///< {"optimizer", "options", "sigma0"}
+  ConfigNode value;
+  std::string text;               ///< as the user wrote it, e.g. "optimizer.options.sigma0=0.05"
+  SourceLocation where;
+};
+
+/// Parses "key.path=value" (the value is YAML: 3, 0.5, true, text, [1, 2], {a: 1}).
+/// Throws ConfigError naming the override and what is wrong with it.
+Override ParseOverride(std::string_view text);
+std::vector<Override> ParseOverrides(const std::vector<std::string>& texts);
+/// "key.path=value" for an override built from a path and a value.
+std::string OverrideText(const std::vector<std::string>& path, const ConfigNode& value);
+
+/// Where presets are looked up for a config file: the nearest ancestor directory of the file that
+/// holds a group folder, then $MOPS_CONFIG_PATH entries, then the installed share/mops/configs.
+std::vector<std::filesystem::path> ConfigRoots(const std::filesystem::path& config_file);
+
+struct PresetChoice {
+  std::string group;
+  std::string name;
+  std::filesystem::path file;
+};
+
+/// An experiment after composition, before validation.
+struct ComposedConfig {
+  std::filesystem::path file;
+  ConfigNode root;
+  std::vector<PresetChoice> presets;
+  std::vector<Override> overrides;
+};
+
+/// Loads `file`, applies its `defaults` (preset choices, possibly changed by `group=name`
+/// overrides), merges the experiment on top, then the overrides. Throws ConfigError.
+ComposedConfig ComposeExperiment(const std::filesystem::path& file,
+                                 const std::vector<Override>& overrides);
+
+/// Settings of the built-in benchmark objectives (method `bbo`).
+struct BenchmarkSettings {
+  std::string function = "sphere";
+  int dimension = 10;
+  double x0 = 3.0;
+  std::optional<double> target;
+  static void Declare(OptionsDeclaration<BenchmarkSettings>& d);
+};
+
+/// How the host runs an experiment.
+struct RunSettings {
+  std::int64_t budget = 1000;  ///< evaluations per optimisation
+  int workers = 0;             ///< evaluation threads; 0 = one per core
+  double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
+  static void Declare(OptionsDeclaration<RunSettings>& d);
+};
+
+/// The experiment keys that are not plugin sections.
+struct ExperimentSettings {
+  std::string name;
+  std::string description;
+  std::int64_t seed = 0;
+  std::string method = "bbo";
+  RunSettings run;
+  BenchmarkSettings benchmark;
+  static void Declare(OptionsDeclaration<ExperimentSettings>& d);
+};
+
+/// A plugin picked by an experiment.
+struct PluginSelection {
+  PluginKind kind = PluginKind::kTask;
+  std::string name;
+  ConfigNode options;  ///< resolved: every option, defaults included
+  ConfigNode given;    ///< as composed (what the factory is called with)
+  SourceLocation where;
+  std::filesystem::path library;
+  std::string fingerprint;
+};
+
+/// A composed and fully validated experiment.
+struct Experiment {
+  ComposedConfig composed;
+  ExperimentSettings settings;
+  std::map<PluginKind, PluginSelection> plugins;
+  ConfigNode resolved;  ///< the composed config with every plugin's options complete
+
+  const PluginSelection* Plugin(PluginKind kind) const;
+};
+
+/// Which plugin sections a method needs.
+std::vector<PluginKind> RequiredPlugins(std::string_view method);
+/// The methods `mops run` can run.
+const std::vector<std::string>& Methods();
+
+/// Checks every key of the composed config: settings against their schema, each plugin section
+/// (`plugin` + `options`) against the registry and the plugin's schema, the sections the method
+/// needs, and that a task belongs to the chosen environment. Throws ConfigError with every
+/// problem found.
+Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& registry);
+
+/// A sweep: a base experiment, axes of overrides (crossed or zipped) and seeds.
+///
+///   base: ../experiments/bbo_rosenbrock.yaml   # relative to the sweep file
+///   mode: cross                                # or zip
+///   seeds: [1, 2, 3]
+///   axes:
+///     optimizer: [cmaes, hill_climbing]
+///     benchmark.dimension: [10, 20]
+struct SweepRun {
+  int index = 0;
+  std::vector<Override> overrides;  ///< axis values, then seed
+  std::string label;                ///< "optimizer=cmaes,benchmark.dimension=10,seed=1"
+};
+
+struct Sweep {
+  std::filesystem::path file;
+  std::filesystem::path base;
+  std::string name;
+  std::string mode = "cross";
+  std::vector<SweepRun> runs;
+};
+
+/// True when the YAML file is a sweep (it has a top-level `base` key).
+bool IsSweepFile(const ConfigNode& root);
+/// Reads and expands a sweep (does not validate the runs). Throws ConfigError.
+Sweep LoadSweep(const std::filesystem::path& file);
+/// Composes and validates every run of a sweep, collecting every run's problems.
+std::vector<Experiment> ValidateSweep(const Sweep& sweep, const std::vector<Override>& extra,
+                                      const PluginRegistry& registry);
+
+}  // namespace mops

@@ -1,0 +1,110 @@
+#include "mops/evaluation.hpp"
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <latch>
+#include <thread>
+
+namespace mops {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+EvaluationRecord EvaluateOne(const std::vector<double>& x, std::int64_t index, const Objective& objective,
+                             double penalty) {
+  EvaluationRecord r;
+  r.index = index;
+  r.x = x;
+  const auto start = Clock::now();
+  try {
+    r.value = objective(x, index);
+    if (std::isnan(r.value)) {
+      r.ok = false;
+      r.error = "the objective returned NaN";
+    }
+  } catch (const std::exception& e) {
+    r.ok = false;
+    r.error = e.what();
+  } catch (...) {
+    r.ok = false;
+    r.error = "the objective threw a non-standard exception";
+  }
+  if (!r.ok) r.value = penalty;
+  r.seconds = Since(start);
+  return r;
+}
+
+}  // namespace
+
+struct ParallelEvaluator::Pool {
+  explicit Pool(int n) : pool(static_cast<std::size_t>(n)) {}
+  ~Pool() { pool.join(); }
+  boost::asio::thread_pool pool;
+};
+
+ParallelEvaluator::ParallelEvaluator(int workers)
+    : workers_(workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))) {
+  if (workers_ > 1) pool_ = std::make_unique<Pool>(workers_);
+}
+
+ParallelEvaluator::~ParallelEvaluator() = default;
+
+std::vector<EvaluationRecord> ParallelEvaluator::Evaluate(const std::vector<std::vector<double>>& xs,
+                                                          std::int64_t first_index, const Objective& objective,
+                                                          double penalty) {
+  std::vector<EvaluationRecord> records(xs.size());
+  if (!pool_ || xs.size() <= 1) {
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      records[i] = EvaluateOne(xs[i], first_index + static_cast<std::int64_t>(i), objective, penalty);
+    }
+    return records;
+  }
+  std::latch done(static_cast<std::ptrdiff_t>(xs.size()));
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    boost::asio::post(pool_->pool, [&, i] {
+      records[i] = EvaluateOne(xs[i], first_index + static_cast<std::int64_t>(i), objective, penalty);
+      done.count_down();
+    });
+  }
+  done.wait();
+  return records;
+}
+
+MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const Objective& objective,
+                        ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch) {
+  MinimizeResult result;
+  const auto start = Clock::now();
+  auto t = Clock::now();
+  optimizer.Initialize(problem, rng);
+  result.optimizer_seconds += Since(t);
+  std::vector<double> values;
+  while (true) {
+    t = Clock::now();
+    const std::vector<std::vector<double>> xs = optimizer.Ask();
+    result.optimizer_seconds += Since(t);
+    if (xs.empty()) break;
+    const std::vector<EvaluationRecord> records = evaluator.Evaluate(xs, optimizer.evaluations(), objective, penalty);
+    values.resize(records.size());
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      values[i] = records[i].value;
+      result.failures += records[i].ok ? 0 : 1;
+    }
+    t = Clock::now();
+    optimizer.Tell(values);
+    result.optimizer_seconds += Since(t);
+    if (on_batch) on_batch(records, optimizer);
+    if (optimizer.Stopped()) break;
+  }
+  result.best = optimizer.best();
+  result.stop_reasons = optimizer.stop_reasons();
+  result.evaluations = optimizer.evaluations();
+  result.wall_seconds = Since(start);
+  return result;
+}
+
+}  // namespace mops

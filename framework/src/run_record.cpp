@@ -1,0 +1,169 @@
+#include "mops/run_record.hpp"
+
+#include <fcntl.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "mops/error.hpp"
+#include "mops/experiment.hpp"
+#include "mops/plugin.hpp"
+
+namespace mops {
+namespace fs = std::filesystem;
+
+void WriteFileAtomic(const fs::path& path, std::string_view content) {
+  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot write " + path.string() + ": " + std::strerror(errno));
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw Error("cannot write " + path.string() + ": " + reason);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw Error("cannot write " + path.string() + ": " + reason);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw Error("cannot write " + path.string() + ": " + reason);
+  }
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+MachineInfo DescribeMachine() {
+  MachineInfo info;
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) == 0) info.host = host;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos) info.cpu = line.substr(colon + 2);
+      break;
+    }
+  }
+  info.cores = static_cast<int>(std::thread::hardware_concurrency());
+  struct utsname u{};
+  if (uname(&u) == 0) info.os = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  return info;
+}
+
+std::string IsoTimeUtc(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+fs::path CreateRunDirectory(const fs::path& out, const std::string& name, std::int64_t seed) {
+  std::error_code ec;
+  if (!out.empty()) {
+    if (fs::exists(out) && !fs::is_empty(out, ec)) {
+      throw Error("run directory " + out.string() + " already exists and is not empty; choose another --out " +
+                  "or remove it (nothing was overwritten)");
+    }
+    fs::create_directories(out, ec);
+    if (ec) throw Error("cannot create run directory " + out.string() + ": " + ec.message());
+    return out;
+  }
+  const std::time_t tt = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  const fs::path parent = fs::path("runs") / name;
+  fs::create_directories(parent, ec);
+  if (ec) throw Error("cannot create " + parent.string() + ": " + ec.message());
+  const std::string base = std::string(stamp) + "_seed" + std::to_string(seed);
+  for (int i = 0; i < 10000; ++i) {
+    const fs::path candidate = parent / (i == 0 ? base : base + "_" + std::to_string(i));
+    // create_directory is atomic: two runs started in the same second get different directories.
+    if (fs::create_directory(candidate, ec)) return candidate;
+    if (ec) throw Error("cannot create run directory " + candidate.string() + ": " + ec.message());
+  }
+  throw Error("cannot find a free run directory name under " + parent.string());
+}
+
+RunRecord::RunRecord(fs::path directory, const Experiment& experiment, std::string command_line)
+    : directory_(std::move(directory)),
+      start_wall_(std::chrono::system_clock::now()),
+      start_steady_(std::chrono::steady_clock::now()) {
+  WriteFileAtomic(directory_ / "config.yaml", ToYaml(experiment.resolved));
+  ConfigNode overrides = ConfigNode::Sequence();
+  for (const Override& o : experiment.composed.overrides) overrides.Append(ConfigNode::Scalar(o.text, {}, true));
+  WriteFileAtomic(directory_ / "overrides.yaml", ToYaml(overrides));
+
+  const MachineInfo machine = DescribeMachine();
+  nlohmann::json j;
+  j["name"] = experiment.settings.name;
+  j["method"] = experiment.settings.method;
+  j["seed"] = experiment.settings.seed;
+  j["config_file"] = fs::absolute(experiment.composed.file).string();
+  j["command_line"] = command_line;
+  j["overrides"] = nlohmann::json::array();
+  for (const Override& o : experiment.composed.overrides) j["overrides"].push_back(o.text);
+  j["presets"] = nlohmann::json::object();
+  for (const PresetChoice& p : experiment.composed.presets) {
+    j["presets"][p.group] = {{"name", p.name}, {"file", p.file.string()}};
+  }
+  j["plugins"] = nlohmann::json::array();
+  for (const auto& [kind, selection] : experiment.plugins) {
+    j["plugins"].push_back({{"kind", PluginKindName(kind)},
+                            {"name", selection.name},
+                            {"path", selection.library.string()},
+                            {"fingerprint", selection.fingerprint}});
+  }
+  j["mops_version"] = MOPS_VERSION_STRING;
+  j["host_fingerprint"] = std::string(HostFingerprint());
+  j["machine"] = {{"host", machine.host}, {"cpu", machine.cpu}, {"cores", machine.cores}, {"os", machine.os}};
+  j["start_time"] = IsoTimeUtc(start_wall_);
+  base_json_ = j.dump();
+  Write("running", "", "", false);
+}
+
+void RunRecord::Finish(std::string_view status, std::string_view message, std::string_view summary_json) {
+  Write(status, message, summary_json, true);
+}
+
+void RunRecord::Write(std::string_view status, std::string_view message, std::string_view summary_json,
+                      bool finished) {
+  nlohmann::json j = nlohmann::json::parse(base_json_);
+  j["status"] = std::string(status);
+  if (!message.empty()) j["message"] = std::string(message);
+  if (finished) {
+    j["end_time"] = IsoTimeUtc(std::chrono::system_clock::now());
+    j["duration_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_steady_).count();
+  }
+  if (!summary_json.empty()) j["summary"] = nlohmann::json::parse(summary_json);
+  WriteFileAtomic(directory_ / "run.json", j.dump(2) + "\n");
+}
+
+}  // namespace mops
