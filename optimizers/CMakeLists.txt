@@ -1,1 +1,4 @@
 # Optimiser (level 2) and trajectory solver (level 3) plugins.
+mops_add_plugin(mops_optimizer_cmaes SOURCES cmaes/cmaes.cpp LIBRARIES Eigen3::Eigen)
+mops_add_plugin(mops_optimizer_hill_climbing SOURCES hill_climbing/hill_climbing.cpp)
+mops_add_plugin(mops_optimizer_random_search SOURCES random_search/random_search.cpp)

@@ -28,12 +28,15 @@ class Rng {
   double Uniform(double lo, double hi);
   /// Uniform integer in [lo, hi] (inclusive).
   std::int64_t UniformInt(std::int64_t lo, std::int64_t hi);
-  /// Standard normal (Marsaglia's polar method, no cached second value).
+  /// Standard normal (Marsaglia's polar method; the second value of each pair is kept for the
+  /// next call, and copied with the generator).
   double Normal();
 
  private:
   std::uint64_t seed_;
   std::uint64_t s_[4];
+  double spare_ = 0;
+  bool has_spare_ = false;
 };
 
 }  // namespace mops
