@@ -13,6 +13,11 @@ function(mops_add_plugin target)
   endif()
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE mops::framework ${ARG_LIBRARIES})
+  # g++ marks some inline statics STB_GNU_UNIQUE, which makes dlclose a no-op: a plugin could then
+  # never be unloaded. Plugins are loaded RTLD_LOCAL with hidden visibility, so nothing needs them.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -fno-gnu-unique)
+  endif()
   set_target_properties(${target} PROPERTIES
     PREFIX ""
     OUTPUT_NAME "${target}"

@@ -1,1 +1,70 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# --- Loader fixtures: deliberately broken (and one working) plugins, one directory per case. ---
+set(MOPS_FIXTURE_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+set(fixture_targets "")
+function(mops_fixture target dir source)
+  cmake_parse_arguments(ARG "" "" "DEFINES" ${ARGN})
+  mops_add_plugin(${target} SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/fixtures/plugins/${source}"
+                  OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/${dir}" NO_INSTALL)
+  target_compile_definitions(${target} PRIVATE ${ARG_DEFINES})
+  set(fixture_targets ${fixture_targets} ${target} PARENT_SCOPE)
+endfunction()
+mops_fixture(fixture_good good good.cpp DEFINES FIXTURE_NAME="fixture_good")
+mops_fixture(fixture_lifetime lifetime good.cpp DEFINES FIXTURE_NAME="fixture_lifetime")
+mops_fixture(fixture_dup_a dup good.cpp DEFINES FIXTURE_NAME="fixture_dup")
+mops_fixture(fixture_dup_b dup good.cpp DEFINES FIXTURE_NAME="fixture_dup")
+mops_fixture(fixture_wrong_api wrong_api wrong_header.cpp
+             DEFINES FIXTURE_NAME="fixture_wrong_api" FIXTURE_API=999u FIXTURE_PRINT=MOPS_BUILD_FINGERPRINT)
+mops_fixture(fixture_wrong_print wrong_print wrong_header.cpp
+             DEFINES FIXTURE_NAME="fixture_wrong_print" FIXTURE_API=mops::kPluginApiVersion
+                     FIXTURE_PRINT="mops 0.0.1 by another compiler")
+mops_fixture(fixture_throwing_factory throwing_factory throwing.cpp DEFINES FIXTURE_NAME="fixture_throwing")
+mops_fixture(fixture_throwing_info throwing_info throwing.cpp
+             DEFINES FIXTURE_NAME="fixture_throwing_info" THROW_IN_INFO)
+add_library(fixture_no_alias MODULE fixtures/plugins/no_alias.cpp)
+set_target_properties(fixture_no_alias PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/no_alias")
+list(APPEND fixture_targets fixture_no_alias)
+
+set(test_definitions
+  MOPS_FIXTURE_DIR="${MOPS_FIXTURE_DIR}"
+  MOPS_BUILD_PLUGIN_DIR="${MOPS_PLUGIN_OUTPUT_DIR}"
+  MOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MOPS_CLI="$<TARGET_FILE:mops>"
+  MOPS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# The suites share one small support library (paths, temp dirs, running the CLI).
+add_library(mops_test_support STATIC support/test_support.cpp)
+target_include_directories(mops_test_support PUBLIC support)
+target_link_libraries(mops_test_support PUBLIC mops::framework GTest::gtest)
+target_compile_definitions(mops_test_support PUBLIC ${test_definitions})
+
+function(mops_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE mops_test_support GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
+  add_dependencies(${name} ${fixture_targets} mops mops_optimizer_cmaes mops_optimizer_hill_climbing
+                   mops_optimizer_random_search)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+mops_test_executable(mops_unit_tests
+  unit/config_node_test.cpp
+  unit/options_test.cpp
+  unit/experiment_test.cpp
+  unit/rng_test.cpp
+  unit/evaluation_test.cpp
+  unit/run_record_test.cpp
+  unit/loader_test.cpp)
+
+mops_test_executable(mops_conformance_tests
+  conformance/llm/llm_conformance.cpp
+  conformance/optimizer/optimizer_conformance.cpp
+  conformance/solver/solver_conformance.cpp
+  conformance/simulator/simulator_conformance.cpp
+  conformance/environment/environment_conformance.cpp
+  conformance/task/task_conformance.cpp
+  conformance/optimizer/builtin_optimizers_test.cpp
+  conformance/configs_test.cpp)
+
+mops_test_executable(mops_cli_tests cli/cli_test.cpp)

@@ -164,8 +164,10 @@ ConfigNode Convert(const YAML::Node& node, const std::string& source) {
 
 bool NeedsQuotes(const std::string& s) {
   if (s.empty()) return true;
-  static const char* kSpecial = ":{}[],&*#?|-<>=!%@`'\"";
+  static const char* kSpecial = "{}[],&*#|<>=!%@`'\"";
   if (std::string_view(kSpecial).find(s.front()) != std::string_view::npos) return true;
+  // '-', '?' and ':' start a YAML indicator only when followed by a space (or alone): -4 is a number.
+  if ((s.front() == '-' || s.front() == '?' || s.front() == ':') && (s.size() == 1 || s[1] == ' ')) return true;
   if (s.front() == ' ' || s.back() == ' ') return true;
   if (s.find(": ") != std::string::npos || s.find(" #") != std::string::npos) return true;
   return s.find('\n') != std::string::npos;

@@ -2,10 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mops/error.hpp"
 
 namespace mops {
+namespace {
+
+std::string Num(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+}  // namespace
 
 void Optimizer::Initialize(const OptimizerProblem& problem, Rng rng) {
   const std::size_t n = problem.x0.size();
@@ -82,7 +92,7 @@ void Optimizer::Tell(const std::vector<double>& values) {
   pending_.clear();
   DoTell(xs, sanitized);
   if (problem_.target && best_.value <= *problem_.target) {
-    AddStopReason("ftarget", "best value " + std::to_string(best_.value) + " <= target " + std::to_string(*problem_.target));
+    AddStopReason("ftarget", "best value " + Num(best_.value) + " <= target " + Num(*problem_.target));
   }
   if (evaluations_ >= problem_.budget) {
     AddStopReason("budget", std::to_string(problem_.budget) + " evaluations used");

@@ -16,8 +16,11 @@ namespace mops {
 /// Deleter of plugin objects: destroys the object, then releases its library.
 template <class T>
 struct PluginDeleter {
-  std::shared_ptr<void> library;  ///< keeps the shared object loaded
-  void operator()(T* object) const { delete object; }
+  mutable std::shared_ptr<void> library;  ///< keeps the shared object loaded
+  void operator()(T* object) const {
+    delete object;  // runs the plugin's destructor while its code is still mapped
+    library.reset();
+  }
 };
 
 /// An object made by a plugin. Its library stays loaded until the object is destroyed, even when

@@ -1,0 +1,5 @@
+description: The reference's random sampling (uniform in x0 +- 0.025; the budget comes from run.budget)
+plugin: random_search
+options:
+  sigma0: 0.025
+  center: x0

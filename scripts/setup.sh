@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Sets up mops on Debian 12: installs the Debian packages it uses (only those missing; needs root
+# or sudo), configures a Release build with ccache in build/, and builds with MOPS_JOBS (2) jobs.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+packages=(
+  build-essential cmake ccache git        # toolchain
+  libboost-dev                            # Boost.DLL (plugins), Boost.Asio thread pool
+  libyaml-cpp-dev                         # configs
+  nlohmann-json3-dev                      # run records, JSON output
+  libcli11-dev                            # the command line
+  libeigen3-dev                           # CMA-ES linear algebra
+  libgtest-dev                            # tests
+  python3-cmaes                           # the peer in benchmarks/ (run with /usr/bin/python3)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$root/build" -j "${MOPS_JOBS:-2}"

@@ -1,0 +1,141 @@
+// The mops command line, run as a user runs it.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "mops/run_record.hpp"
+#include "test_support.hpp"
+
+namespace mops {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCli;
+using testing::TempDir;
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\noptions: {sigma0: 0.5}\n");
+    dir_.Write("configs/optimizer/random_search.yaml", "plugin: random_search\n");
+  }
+  // Writes an experiment and validates it.
+  testing::CommandResult Validate(const std::string& text, std::vector<std::string> overrides = {}) {
+    const fs::path file = dir_.Write("configs/experiments/x.yaml", text);
+    std::vector<std::string> args = {"validate", file.string()};
+    args.insert(args.end(), overrides.begin(), overrides.end());
+    return RunCli(args);
+  }
+  std::string Path() const { return (dir_.path() / "configs/experiments/x.yaml").string(); }
+  TempDir dir_;
+};
+
+TEST_F(Cli, PluginsListsTheBuiltins) {
+  const auto r = RunCli({"plugins"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"cmaes", "hill_climbing", "random_search", "mops_optimizer_cmaes.so"}) {
+    EXPECT_TRUE(Has(r.out, name)) << name << "\n" << r.out;
+  }
+  const auto only = RunCli({"plugins", "--kind", "optimizer"});
+  EXPECT_FALSE(Has(only.out, "solver"));
+  const auto bad = RunCli({"plugins", "--kind", "optimiser"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(Has(bad.err, "Did you mean 'optimizer'?")) << bad.err;
+}
+
+TEST_F(Cli, DescribeShowsTheOptions) {
+  const auto r = RunCli({"describe", "optimizer/cmaes"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "sigma0")) << r.out;
+  EXPECT_TRUE(Has(r.out, "(0, inf)")) << r.out;
+  EXPECT_TRUE(Has(r.out, "one of: none, ipop")) << r.out;
+  const auto bad = RunCli({"describe", "optimizer/cmaez"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(Has(bad.err, "Did you mean 'cmaes'?")) << bad.err;
+}
+
+TEST_F(Cli, ValidateAcceptsAGoodExperiment) {
+  const auto r = Validate("defaults: {optimizer: cmaes}\nseed: 2\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "ok: experiment 'x' (method bbo, optimizer cmaes) is valid")) << r.out;
+}
+
+TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
+  struct Case {
+    std::string text;
+    std::vector<std::string> overrides;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"seed: [1, 2\n", {}, ":2:1: YAML syntax error"},
+      {"defaults: {optimizer: cmaes}\nsede: 1\n", {}, ":2:1: unknown key 'sede' in the top level. Did you mean 'seed'?"},
+      {"defaults: {optimizer: cmaes}\noptimizer: {options: {sigma00: 1}}\n", {},
+       ":2:23: unknown key 'sigma00' in 'optimizer.options' (optimizer/cmaes). Did you mean 'sigma0'?"},
+      {"defaults: {optimizer: cmaes}\nseed: one\n", {}, ":2:7: 'seed': expected an integer, got 'one'"},
+      {"defaults: {optimizer: cmaes}\nrun: {workers: -1}\n", {}, ":2:16: 'run.workers': value -1 is out of range"},
+      {"seed: 1\n", {}, ":1:1: method 'bbo' needs a 'optimizer' section"},
+      {"optimizer: {options: {}}\n", {}, ":1:12: 'optimizer.plugin' must name a optimizer plugin"},
+      {"defaults: {optimizer: cmaez}\n", {}, ":1:23: unknown optimizer preset 'cmaez'. Did you mean 'cmaes'? "
+                                             "Available optimizer presets: cmaes, random_search"},
+      {"defaults: {optimizer: cmaes}\n", {"seed"}, "command-line override 'seed': an override must have the form"},
+      {"defaults: {optimizer: cmaes}\n", {"seed=x"}, "command-line override 'seed=x': 'seed': expected an integer"},
+  };
+  for (const Case& c : cases) {
+    const auto r = Validate(c.text, c.overrides);
+    EXPECT_EQ(r.exit_code, 2) << c.text;
+    const std::string expected = Has(c.expected, "command-line") ? c.expected : Path() + c.expected;
+    EXPECT_TRUE(Has(r.err, expected)) << "expected: " << expected << "\ngot: " << r.err;
+  }
+}
+
+TEST_F(Cli, ValidateChecksEveryRunOfASweep) {
+  dir_.Write("configs/experiments/base.yaml", "defaults: {optimizer: cmaes}\nrun: {budget: 50}\n");
+  const fs::path good = dir_.Write("configs/sweeps/s.yaml",
+                                   "base: ../experiments/base.yaml\nseeds: [1, 2, 3]\naxes:\n"
+                                   "  optimizer: [cmaes, random_search]\n");
+  auto r = RunCli({"validate", good.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "(6 runs of")) << r.out;
+  const fs::path bad = dir_.Write("configs/sweeps/b.yaml",
+                                  "base: ../experiments/base.yaml\naxes:\n  optimizer: [cmaes, hill]\n");
+  r = RunCli({"validate", bad.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Has(r.err, bad.string() +  ":3:22: unknown optimizer preset 'hill'")) << r.err;
+}
+
+TEST_F(Cli, RunPrintsTheRunDirectoryAndRecordsTheRun) {
+  const fs::path file = dir_.Write("configs/experiments/tiny.yaml",
+                                   "defaults: {optimizer: cmaes}\nrun: {budget: 40}\nbenchmark: {dimension: 3}\n");
+  const fs::path out = dir_.path() / "out";
+  auto r = RunCli({"run", file.string(), "seed=4", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, out.string() + "\n");
+  const auto run = nlohmann::json::parse(ReadFile(out / "run.json"));
+  EXPECT_EQ(run["status"], "completed");
+  EXPECT_EQ(run["seed"], 4);
+  EXPECT_TRUE(Has(run["command_line"].get<std::string>(), "seed=4"));
+  // Nothing is overwritten.
+  r = RunCli({"run", file.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Has(r.err, "already exists and is not empty")) << r.err;
+  // Default directory: runs/<name>/… under the working directory.
+  r = RunCli({"run", file.string()}, dir_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "runs/tiny/")) << r.out;
+}
+
+TEST_F(Cli, BenchOptimizerPrintsJson) {
+  const auto r = RunCli({"bench", "optimizer", "--optimizer", "cmaes", "--function", "sphere", "--dim", "4",
+                         "--seeds", "3", "--target", "1e-8", "--x0", "3", "--sigma0", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["success_rate"], 1.0);
+  EXPECT_GT(j["median_evals"].get<double>(), 50);
+  EXPECT_GT(j["overhead_us_per_eval"].get<double>(), 0);
+  EXPECT_EQ(j["runs"].size(), 3u);
+}
+
+}  // namespace
+}  // namespace mops

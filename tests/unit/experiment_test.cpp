@@ -1,0 +1,188 @@
+#include <gtest/gtest.h>
+
+#include "mops/error.hpp"
+#include "mops/experiment.hpp"
+#include "test_support.hpp"
+
+namespace mops {
+namespace {
+
+using testing::BuiltinRegistry;
+using testing::TempDir;
+
+class ExperimentTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\noptions:\n  sigma0: 0.5\n");
+    dir_.Write("configs/optimizer/hc.yaml", "description: hill climbing\nplugin: hill_climbing\n");
+    experiment_ = dir_.Write("configs/experiments/e.yaml",
+                             "defaults:\n  optimizer: cmaes\nname: e\nseed: 3\n"
+                             "benchmark: {function: sphere, dimension: 3}\n"
+                             "optimizer:\n  options:\n    popsize: 6\n");
+  }
+
+  std::string ErrorOf(const std::string& file_text, const std::vector<std::string>& overrides = {}) {
+    const auto file = dir_.Write("configs/experiments/bad.yaml", file_text);
+    try {
+      ValidateExperiment(ComposeExperiment(file, ParseOverrides(overrides)), BuiltinRegistry());
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  TempDir dir_;
+  std::filesystem::path experiment_;
+};
+
+TEST_F(ExperimentTest, ComposesPresetThenExperimentThenOverrides) {
+  const ComposedConfig c = ComposeExperiment(experiment_, ParseOverrides({"optimizer.options.sigma0=0.25"}));
+  const ConfigNode* opt = c.root.Find("optimizer");
+  ASSERT_NE(opt, nullptr);
+  EXPECT_EQ(opt->Find("plugin")->scalar(), "cmaes");
+  EXPECT_EQ(opt->Find("options")->Find("popsize")->scalar(), "6");
+  EXPECT_EQ(opt->Find("options")->Find("sigma0")->scalar(), "0.25");
+  EXPECT_EQ(opt->Find("options")->Find("sigma0")->location().file, "command-line override 'optimizer.options.sigma0=0.25'");
+  ASSERT_EQ(c.presets.size(), 1u);
+  EXPECT_EQ(c.presets[0].name, "cmaes");
+  EXPECT_EQ(c.root.Find("defaults"), nullptr);
+}
+
+TEST_F(ExperimentTest, GroupOverrideSwitchesPreset) {
+  const ComposedConfig c = ComposeExperiment(experiment_, ParseOverrides({"optimizer=hc"}));
+  EXPECT_EQ(c.root.Find("optimizer")->Find("plugin")->scalar(), "hill_climbing");
+  EXPECT_EQ(c.root.Find("optimizer")->Find("description"), nullptr);
+}
+
+TEST_F(ExperimentTest, ValidatesAndResolvesEveryOption) {
+  const Experiment e = ValidateExperiment(ComposeExperiment(experiment_, {}), BuiltinRegistry());
+  EXPECT_EQ(e.settings.name, "e");
+  EXPECT_EQ(e.settings.seed, 3);
+  EXPECT_EQ(e.settings.benchmark.dimension, 3);
+  const PluginSelection* opt = e.Plugin(PluginKind::kOptimizer);
+  ASSERT_NE(opt, nullptr);
+  EXPECT_EQ(opt->name, "cmaes");
+  EXPECT_NE(opt->library.string().find("mops_optimizer_cmaes.so"), std::string::npos);
+  const ConfigNode* resolved = e.resolved.Find("optimizer")->Find("options");
+  ASSERT_NE(resolved->Find("tolfun"), nullptr);  // a default, made explicit
+  EXPECT_EQ(resolved->Find("popsize")->scalar(), "6");
+  EXPECT_NE(e.resolved.Find("run")->Find("budget"), nullptr);
+}
+
+TEST_F(ExperimentTest, UnknownPresetListsAvailable) {
+  try {
+    ComposeExperiment(experiment_, ParseOverrides({"optimizer=cmaez"}));
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("command-line override 'optimizer=cmaez'"), std::string::npos) << m;
+    EXPECT_NE(m.find("unknown optimizer preset 'cmaez'. Did you mean 'cmaes'?"), std::string::npos) << m;
+    EXPECT_NE(m.find("Available optimizer presets: cmaes, hc"), std::string::npos) << m;
+  }
+  const std::string in_file = ErrorOf("defaults:\n  optimizer: cmaess\n");
+  EXPECT_NE(in_file.find("bad.yaml:2:14: unknown optimizer preset 'cmaess'"), std::string::npos) << in_file;
+  EXPECT_NE(ErrorOf("defaults:\n  optimiser: cmaes\n").find("bad.yaml:2:3: unknown config group 'optimiser' in defaults. Did you mean 'optimizer'?"),
+            std::string::npos);
+}
+
+TEST_F(ExperimentTest, UnknownPluginListsAvailable) {
+  const std::string m = ErrorOf("optimizer:\n  plugin: cmaez\n");
+  EXPECT_NE(m.find("bad.yaml:2:11: unknown optimizer plugin 'cmaez'"), std::string::npos) << m;
+  EXPECT_NE(m.find("Available optimizer plugins: cmaes, hill_climbing, random_search"), std::string::npos) << m;
+  EXPECT_NE(m.find("Did you mean 'cmaes'?"), std::string::npos) << m;
+}
+
+TEST_F(ExperimentTest, UnknownKeysWrongTypesAndRangesNameTheirPlace) {
+  std::string m = ErrorOf("optimizer:\n  plugin: cmaes\n  options:\n    sigma: 1\n");
+  EXPECT_NE(m.find("bad.yaml:4:5: unknown key 'sigma' in 'optimizer.options' (optimizer/cmaes). Did you mean 'sigma0'?"),
+            std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\nseed: many\n");
+  EXPECT_NE(m.find("bad.yaml:2:7: 'seed': expected an integer"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes, options: {sigma0: 0}}\n");
+  EXPECT_NE(m.find("bad.yaml:1:46: 'optimizer.options.sigma0' (optimizer/cmaes): value 0 is out of range"),
+            std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\nsed: 1\n");
+  EXPECT_NE(m.find("bad.yaml:2:1: unknown key 'sed' in the top level. Did you mean 'seed'?"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes, option: {}}\n");
+  EXPECT_NE(m.find("unknown key 'option' in 'optimizer'. Did you mean 'options'?"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\n", {"run.budget=-5"});
+  EXPECT_NE(m.find("command-line override 'run.budget=-5': 'run.budget': value -5 is out of range"), std::string::npos) << m;
+}
+
+TEST_F(ExperimentTest, MethodNeedsItsPlugins) {
+  const std::string m = ErrorOf("seed: 1\n");
+  EXPECT_NE(m.find("method 'bbo' needs a 'optimizer' section"), std::string::npos) << m;
+  EXPECT_NE(m.find("presets: cmaes, hc"), std::string::npos) << m;
+}
+
+TEST(Overrides, BadSyntaxIsExplained) {
+  auto error = [](const std::string& text) {
+    try {
+      ParseOverride(text);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("seed").find("command-line override 'seed': an override must have the form key.path=value"),
+            std::string::npos);
+  EXPECT_NE(error("=3").find("needs a key"), std::string::npos);
+  EXPECT_NE(error("a..b=1").find("segment '' must start with a letter"), std::string::npos);
+  EXPECT_NE(error("+seed=1").find("not a valid key path"), std::string::npos);
+  EXPECT_NE(error("x=[1, 2").find("is not valid YAML"), std::string::npos);
+  const Override o = ParseOverride("optimizer.options.sigma0 = [1, 2]");
+  EXPECT_EQ(o.path, (std::vector<std::string>{"optimizer", "options", "sigma0"}));
+  EXPECT_TRUE(o.value.IsSequence());
+}
+
+class SweepTest : public ExperimentTest {
+ protected:
+  void SetUp() override {
+    ExperimentTest::SetUp();
+    // A base without cmaes-only options, so that the optimizer axis can swap the preset.
+    dir_.Write("configs/experiments/e.yaml",
+               "defaults:\n  optimizer: cmaes\nname: e\nbenchmark: {function: sphere, dimension: 3}\n");
+  }
+};
+
+TEST_F(SweepTest, CrossAndZipExpansion) {
+  const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
+                                     "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"
+                                     "  optimizer: [cmaes, hc]\n  benchmark.dimension: [2, 4, 8]\n");
+  const Sweep s = LoadSweep(sweep_file);
+  ASSERT_EQ(s.runs.size(), 12u);
+  EXPECT_EQ(s.runs[0].label, "optimizer=cmaes,benchmark.dimension=2,seed=1");
+  EXPECT_EQ(s.runs[1].label, "optimizer=cmaes,benchmark.dimension=2,seed=2");
+  EXPECT_EQ(s.runs[11].label, "optimizer=hc,benchmark.dimension=8,seed=2");
+  const std::vector<Experiment> runs = ValidateSweep(s, {}, BuiltinRegistry());
+  ASSERT_EQ(runs.size(), 12u);
+  EXPECT_EQ(runs[11].Plugin(PluginKind::kOptimizer)->name, "hill_climbing");
+  EXPECT_EQ(runs[11].settings.benchmark.dimension, 8);
+  EXPECT_EQ(runs[11].settings.seed, 2);
+
+  const auto zip = dir_.Write("configs/sweeps/z.yaml",
+                              "base: ../experiments/e.yaml\nmode: zip\naxes:\n  optimizer: [cmaes, hc]\n"
+                              "  benchmark.dimension: [2, 4]\n");
+  EXPECT_EQ(LoadSweep(zip).runs.size(), 2u);
+  const auto bad_zip = dir_.Write("configs/sweeps/bz.yaml",
+                                  "base: ../experiments/e.yaml\nmode: zip\naxes:\n  optimizer: [cmaes, hc]\n"
+                                  "  benchmark.dimension: [2]\n");
+  EXPECT_THROW(LoadSweep(bad_zip), ConfigError);
+}
+
+TEST_F(SweepTest, BadAxisValueFailsBeforeAnyRunNamingTheSweepLine) {
+  const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
+                                     "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"
+                                     "  benchmark.dimension: [2, -4]\n");
+  try {
+    ValidateSweep(LoadSweep(sweep_file), {}, BuiltinRegistry());
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("s.yaml:4:28: 'benchmark.dimension': value -4 is out of range"), std::string::npos) << m;
+    EXPECT_NE(m.find("[in run 2 (benchmark.dimension=-4,seed=1) and 1 more]"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace mops
