@@ -9,6 +9,7 @@ add_library(mops_framework SHARED
   src/log.cpp
   src/optimizer.cpp
   src/options.cpp
+  src/program.cpp
   src/plugin.cpp
   src/registry.cpp
   src/rng.cpp
@@ -34,3 +35,18 @@ find_package(CLI11 REQUIRED)
 add_executable(mops cli/main.cpp cli/bench.cpp)
 target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+
+# --- The program sandbox worker: Debian's CPython (not the pyenv one on PATH), numpy, seccomp. ---
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's Python, which the worker embeds")
+find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter Development.Embed)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
+file(READ program/prelude.py MOPS_PRELUDE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS program/prelude.py)
+configure_file(program/prelude_source.cpp.in "${PROJECT_BINARY_DIR}/generated/prelude_source.cpp" @ONLY)
+add_executable(mops-program-worker program/worker_main.cpp "${PROJECT_BINARY_DIR}/generated/prelude_source.cpp")
+target_include_directories(mops-program-worker PRIVATE program)
+target_link_libraries(mops-program-worker PRIVATE pybind11::embed PkgConfig::SECCOMP)
+set_target_properties(mops-program-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/libexec/mops")
+install(TARGETS mops-program-worker RUNTIME DESTINATION "${CMAKE_INSTALL_LIBEXECDIR}/mops")
