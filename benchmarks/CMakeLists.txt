@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
 
+add_executable(mops_bench_program_call program_call.cpp)
+target_link_libraries(mops_bench_program_call PRIVATE mops::framework benchmark::benchmark)
+target_compile_definitions(mops_bench_program_call PRIVATE MOPS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_dependencies(mops_bench_program_call mops-program-worker)
+set_target_properties(mops_bench_program_call PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")

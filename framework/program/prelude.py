@@ -179,8 +179,8 @@ class _Session:
 
     def _run(self, what, fn, *args, **kwargs):
         """Calls program code under the CPU limit, turning every failure into a _ProgramError."""
-        self.output = _CappedWriter(int(self.limits["output_bytes"]))
-        _sys.stdout = _sys.stderr = self.output
+        output = self.output = _CappedWriter(int(self.limits["output_bytes"]))
+        _sys.stdout = _sys.stderr = output
         cpu = float(self.limits["cpu_seconds"])
         try:
             _signal.setitimer(_signal.ITIMER_PROF, cpu, 0.05)
@@ -272,7 +272,7 @@ class _Session:
                                 f"{len(guess)} values of gen_initial_guess ({', '.join(map(str, guess.keys()))}): "
                                 f"the values are passed by position, in the dict's order; give gen_plan one "
                                 f"parameter per value", plan.__code__.co_firstlineno)
-        self.tree = tree
+        self._set_tree(tree)
         return {"tree": tree, "x0": flat, "names": names}
 
     def domain(self, req):
@@ -310,41 +310,72 @@ class _Session:
             raise _ProgramError("bad_arity", f"gen_plan{_inspect.signature(plan)} cannot take the samples of gen_domain "
                                 f"({', '.join(e2['key'] for e2 in entries)}) by keyword: {e}",
                                 plan.__code__.co_firstlineno)
-        self.tree = {"t": "domain", "entries": entries}
+        self._set_tree({"t": "domain", "entries": entries})
         return {"tree": self.tree, "lower": lower, "upper": upper, "names": names}
 
     def template(self, req):
-        self.tree = req["tree"]
+        self._set_tree(req["tree"])
         return {}
 
-    def plan(self, req):
+    def _set_tree(self, tree):
+        """Keeps the structure and compiles the vector -> arguments mapping once (plan runs it per call)."""
+        self.tree = tree
+        counter = [0]
+
+        def leaf():
+            counter[0] += 1
+            return f"x[{counter[0] - 1}]"
+
+        def build(t):
+            kind = t["t"]
+            if kind == "num":
+                return leaf()
+            if kind == "fixed":
+                return repr(t["v"])
+            if kind == "array":
+                count = int(numpy.prod(t["shape"])) if t["shape"] else 1
+                return f"_np.array([{', '.join(leaf() for _ in range(count))}]).reshape({tuple(t['shape'])!r})"
+            if kind in ("list", "tuple"):
+                inner = ", ".join(build(i) for i in t["items"])
+                return f"[{inner}]" if kind == "list" else f"({inner}{',' if len(t['items']) == 1 else ''})"
+            return "{" + ", ".join(f"{k!r}: {build(i)}" for k, i in zip(t["keys"], t["items"])) + "}"
+
+        if tree["t"] == "domain":
+            parts = []
+            for e in tree["entries"]:
+                if e["kind"] == "discrete":
+                    parts.append(f"{e['key']!r}: _pick({e['values']!r}, {leaf()})")
+                elif e["shape"]:
+                    count = int(numpy.prod(e["shape"]))
+                    parts.append(f"{e['key']!r}: _np.array([{', '.join(leaf() for _ in range(count))}])"
+                                 f".reshape({tuple(e['shape'])!r}).tolist()")
+                else:
+                    parts.append(f"{e['key']!r}: {leaf()}")
+            positional = "lambda x: ()"
+            keywords = "lambda x: {" + ", ".join(parts) + "}"
+        else:
+            values = [build(i) for i in tree["items"]]
+            positional = "lambda x: (" + "".join(v + ", " for v in values) + ")"
+            keywords = "lambda x: {" + ", ".join(f"{k!r}: {v}" for k, v in zip(tree["keys"], values)) + "}"
+        scope = {"_np": numpy, "_pick": _pick}
+        self.positional = eval(compile(positional, "<parameters>", "eval"), scope)
+        self.keywords = eval(compile(keywords, "<parameters>", "eval"), scope)
+        self.dimension = counter[0]
+
+    def plan(self, passing, x):
         fn = self._function("gen_plan")
-        passing = req.get("passing", "positional")
         if passing == "none":
             result = self._run("gen_plan", fn, self.state)
         else:
             if self.tree is None:
                 raise _ProgramError("protocol", "plan before initial_guess/domain")
-            x = iter([float(v) for v in req["x"]])  # floats, as the optimiser means them (JSON says 3, not 3.0)
-            if self.tree["t"] == "domain":
-                kwargs = {}
-                for e in self.tree["entries"]:
-                    if e["kind"] == "discrete":
-                        i = min(max(int(math.floor(next(x))), 0), len(e["values"]) - 1)
-                        kwargs[e["key"]] = e["values"][i]
-                    elif e["shape"]:
-                        count = int(numpy.prod(e["shape"]))
-                        kwargs[e["key"]] = numpy.array([next(x) for _ in range(count)]).reshape(e["shape"]).tolist()
-                    else:
-                        kwargs[e["key"]] = next(x)
-                result = self._run("gen_plan", fn, self.state, **kwargs)
+            if len(x) != self.dimension:
+                raise _ProgramError("protocol", f"plan got {len(x)} values for {self.dimension} parameters")
+            if self.tree["t"] == "domain" or passing == "keyword":
+                result = self._run("gen_plan", fn, self.state, **self.keywords(x))
             else:
-                values = [_unflatten(t, x) for t in self.tree["items"]]
-                if passing == "keyword":
-                    result = self._run("gen_plan", fn, self.state, **dict(zip(self.tree["keys"], values)))
-                else:
-                    result = self._run("gen_plan", fn, self.state, *values)
-        return {"actions": self._actions(result), "output": self.output.text(), "truncated": self.output.truncated}
+                result = self._run("gen_plan", fn, self.state, *self.positional(x))
+        return _encode_plan(self._actions(result), self.output.text(), self.output.truncated)
 
     def _actions(self, result):
         if isinstance(result, Action):
@@ -354,7 +385,7 @@ class _Session:
                                 f"{type(result).__name__}: {_short(result)}")
         out = []
         for i, a in enumerate(result):
-            if not isinstance(a, Action):
+            if type(a) is not Action and not isinstance(a, Action):
                 raise _ProgramError("bad_return", f"gen_plan: item {i} of the plan is {type(a).__name__} "
                                     f"({_short(a)}), not an Action")
             if not isinstance(a.name, str):
@@ -362,6 +393,9 @@ class _Session:
             if self.skills and a.name not in self.skills:
                 raise _ProgramError("unknown_action", f"action {i} is '{a.name}', which is not a skill of this "
                                     f"environment (skills: {', '.join(self.skills)})")
+            if type(a.params) is list and all(type(p) is float for p in a.params) and all(map(math.isfinite, a.params)):
+                out.append((a.name, a.params, True))  # the common case: a list of finite floats
+                continue
             if not isinstance(a.params, (list, tuple, numpy.ndarray)):
                 raise _ProgramError("bad_return", f"action {i} ('{a.name}'): params must be a list, got "
                                     f"{type(a.params).__name__}")
@@ -378,7 +412,7 @@ class _Session:
                     raise _ProgramError("bad_return", f"action {i} ('{a.name}') parameter {j} is a "
                                         f"{type(p).__name__} ({_short(p)}); parameters are numbers, strings, "
                                         f"booleans or None")
-            out.append([a.name, params])
+            out.append((a.name, params, False))
         return out
 
 
@@ -427,6 +461,13 @@ def _flatten(value, name, flat, names):
                         "initial values are numbers or lists, tuples, arrays or dicts of them")
 
 
+_PASSING = {b"p": "positional", b"k": "keyword", b"n": "none"}
+
+
+def _pick(values, v):
+    return values[min(max(int(math.floor(v)), 0), len(values) - 1)]
+
+
 def _unflatten(tree, x):
     t = tree["t"]
     if t == "num":
@@ -457,8 +498,40 @@ def _read_exact(n):
     return b"".join(chunks)
 
 
+def _encode_plan(actions, output, truncated):
+    """A plan reply, binary (the hot path): b"A", the action count, then per action its name and its
+    parameters — b"F" + doubles when all are numbers, else b"M" + one tagged value each — and the
+    captured output."""
+    parts = [b"A", _struct.pack("<I", len(actions))]
+    for name, params, all_float in actions:
+        encoded = name.encode()
+        parts.append(_struct.pack("<HH", len(encoded), len(params)))
+        parts.append(encoded)
+        if all_float:
+            parts.append(b"F" + _struct.pack(f"<{len(params)}d", *params))
+            continue
+        parts.append(b"M")
+        for p in params:
+            if p is None:
+                parts.append(b"n")
+            elif isinstance(p, bool):
+                parts.append(b"b" + bytes([p]))
+            elif isinstance(p, str):
+                text = p.encode()
+                parts.append(b"s" + _struct.pack("<I", len(text)) + text)
+            else:
+                parts.append(b"f" + _struct.pack("<d", p))
+    text = output.encode()
+    parts.append(_struct.pack("<IB", len(text), bool(truncated)))
+    parts.append(text)
+    return b"".join(parts)
+
+
 def _send(obj):
-    data = _json.dumps(obj, separators=(",", ":")).encode()
+    _send_bytes(_json.dumps(obj, separators=(",", ":")).encode())
+
+
+def _send_bytes(data):
     msg = _struct.pack("<I", len(data)) + data
     view = memoryview(msg)
     while view:
@@ -469,7 +542,7 @@ def _send(obj):
 def serve():
     session = _Session()
     ops = {"load": session.load, "initial_guess": session.initial_guess, "domain": session.domain,
-           "template": session.template, "plan": session.plan}
+           "template": session.template}
     while True:
         header = _read_exact(4)
         if header is None:
@@ -478,6 +551,11 @@ def serve():
         if body is None:
             return
         try:
+            if body[:1] == b"P":
+                passing = _PASSING[body[1:2]]
+                x = list(_struct.unpack_from(f"<{(len(body) - 2) // 8}d", body, 2))
+                _send_bytes(session.plan(passing, x))
+                continue
             req = _json.loads(body)
             op = ops.get(req.get("op"))
             if op is None:

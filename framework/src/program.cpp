@@ -68,6 +68,8 @@ class Worker {
 
   bool alive() const { return pid_ > 0; }
   int template_version = -1;
+  /// The last binary reply (a plan), moved out.
+  std::string TakeRaw() { return std::move(raw_); }
 
   ProgramError Start() {
     int sv[2];
@@ -190,6 +192,11 @@ class Worker {
       }
       if (have_length && body.size() == length) break;
     }
+    if (!body.empty() && body[0] == 'A') {  // a binary plan reply
+      *reply = json::object({{"ok", true}});
+      raw_ = std::move(body);
+      return {};
+    }
     try {
       *reply = json::parse(body);
     } catch (const std::exception& e) {
@@ -241,6 +248,7 @@ class Worker {
   }
 
   ProgramLimits limits_;
+  std::string raw_;  // the last binary reply
   pid_t pid_ = -1;
   int sock_ = -1;
   int err_ = -1;
@@ -255,14 +263,6 @@ json StateJson(const ProgramState& state) {
                       {"color", f.color}});
   }
   return {{"class", state.class_name}, {"frames", frames}};
-}
-
-ActionParam ToParam(const json& j) {
-  if (j.is_null()) return std::monostate{};
-  if (j.is_boolean()) return j.get<bool>();
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) return j.get<std::string>();
-  throw std::runtime_error("an action parameter of JSON type " + std::string(j.type_name()));
 }
 
 json Unflatten(const json& tree, const std::vector<double>& x, std::size_t& i) {
@@ -287,6 +287,74 @@ json Unflatten(const json& tree, const std::vector<double>& x, std::size_t& i) {
   const auto& items = tree.at("items");
   for (std::size_t k = 0; k < keys.size(); ++k) out[keys[k].get<std::string>()] = Unflatten(items[k], x, i);
   return out;
+}
+
+// Reads the binary plan reply written by the prelude's _encode_plan.
+class Reader {
+ public:
+  explicit Reader(const std::string& data) : data_(data) {}
+  template <class T>
+  bool Get(T* out) {
+    if (pos_ + sizeof(T) > data_.size()) return false;
+    std::memcpy(out, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return true;
+  }
+  bool Bytes(std::size_t n, std::string* out) {
+    if (pos_ + n > data_.size()) return false;
+    out->assign(data_, pos_, n);
+    pos_ += n;
+    return true;
+  }
+  bool AtEnd() const { return pos_ == data_.size(); }
+
+ private:
+  const std::string& data_;
+  std::size_t pos_ = 0;
+};
+
+bool DecodePlan(const std::string& raw, PlanResult* result) {
+  Reader r(raw);
+  char tag = 0;
+  std::uint32_t count = 0;
+  if (!r.Get(&tag) || tag != 'A' || !r.Get(&count) || count > 1000000) return false;
+  result->actions.reserve(count);
+  for (std::uint32_t a = 0; a < count; ++a) {
+    std::uint16_t name_length = 0, params = 0;
+    Action action;
+    char kind = 0;
+    if (!r.Get(&name_length) || !r.Get(&params) || !r.Bytes(name_length, &action.name) || !r.Get(&kind)) return false;
+    action.params.reserve(params);
+    for (std::uint16_t p = 0; p < params; ++p) {
+      char t = 'f';
+      if (kind == 'M' && !r.Get(&t)) return false;
+      if (kind != 'F' && kind != 'M') return false;
+      if (t == 'f') {
+        double v = 0;
+        if (!r.Get(&v)) return false;
+        action.params.emplace_back(v);
+      } else if (t == 'n') {
+        action.params.emplace_back(std::monostate{});
+      } else if (t == 'b') {
+        std::uint8_t b = 0;
+        if (!r.Get(&b)) return false;
+        action.params.emplace_back(b != 0);
+      } else if (t == 's') {
+        std::uint32_t n = 0;
+        std::string text;
+        if (!r.Get(&n) || !r.Bytes(n, &text)) return false;
+        action.params.emplace_back(std::move(text));
+      } else {
+        return false;
+      }
+    }
+    result->actions.push_back(std::move(action));
+  }
+  std::uint32_t output_length = 0;
+  std::uint8_t truncated = 0;
+  if (!r.Get(&output_length) || !r.Get(&truncated) || !r.Bytes(output_length, &result->output)) return false;
+  result->output_truncated = truncated != 0;
+  return r.AtEnd();
 }
 
 }  // namespace
@@ -399,10 +467,11 @@ struct Program::Impl {
     return {};
   }
 
-  ProgramError Call(const std::string& request, const std::string& what, json* reply) {
+  ProgramError Call(const std::string& request, const std::string& what, json* reply, std::string* raw = nullptr) {
     const std::size_t i = Acquire();
     ProgramError e = Prepare(i);
     if (!e) e = workers[i]->Call(request, what, reply);
+    if (!e && raw != nullptr) *raw = workers[i]->TakeRaw();
     Release(i);
     return e;
   }
@@ -477,34 +546,24 @@ ProgramParameters Program::Domain() { return impl_->Parameters("domain", "gen_do
 
 PlanResult Program::Plan(const std::vector<double>& x, ParamPassing passing) {
   PlanResult result;
-  std::string request = R"({"op":"plan","passing":")";
-  request += passing == ParamPassing::kPositional ? "positional" : passing == ParamPassing::kKeyword ? "keyword" : "none";
-  request += R"(","x":[)";
-  char buffer[32];
+  // A binary request (the hot path): 'P', the passing mode, then the doubles, little-endian.
+  std::string request(2 + 8 * x.size(), '\0');
+  request[0] = 'P';
+  request[1] = passing == ParamPassing::kPositional ? 'p' : passing == ParamPassing::kKeyword ? 'k' : 'n';
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
       result.error = {ProgramErrorKind::kBadReturn, "parameter " + std::to_string(i) + " is not finite", 0};
       return result;
     }
-    std::snprintf(buffer, sizeof buffer, "%s%.17g", i ? "," : "", x[i]);
-    request += buffer;
+    std::memcpy(request.data() + 2 + 8 * i, &x[i], 8);
   }
-  request += "]}";
   json reply;
-  result.error = impl_->Call(request, "gen_plan", &reply);
+  std::string raw;
+  result.error = impl_->Call(request, "gen_plan", &reply, &raw);
   if (result.error) return result;
-  try {
-    for (const json& a : reply.at("actions")) {
-      Action action;
-      action.name = a.at(0).get<std::string>();
-      for (const json& p : a.at(1)) action.params.push_back(ToParam(p));
-      result.actions.push_back(std::move(action));
-    }
-    result.output = reply.value("output", "");
-    result.output_truncated = reply.value("truncated", false);
-  } catch (const std::exception& e) {
-    result.error = {ProgramErrorKind::kProtocol, std::string("gen_plan: unreadable reply (") + e.what() + ")", 0};
+  if (!DecodePlan(raw, &result)) {
     result.actions.clear();
+    result.error = {ProgramErrorKind::kProtocol, "gen_plan: the worker's plan reply is malformed", 0};
   }
   return result;
 }
