@@ -46,6 +46,7 @@ include(MopsPlugin)
 
 add_subdirectory(framework)
 add_subdirectory(optimizers)
+add_subdirectory(llm)
 
 if(MOPS_BUILD_TESTS)
   enable_testing()

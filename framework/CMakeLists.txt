@@ -17,6 +17,7 @@ add_library(mops_framework SHARED
   src/runner.cpp
   src/suggest.cpp
   src/test_functions.cpp
+  src/transcript.cpp
 )
 add_library(mops::framework ALIAS mops_framework)
 target_include_directories(mops_framework PUBLIC

@@ -135,6 +135,7 @@ std::string OptionSpec::TypeText() const {
     case OptionType::kInt: t = "int"; break;
     case OptionType::kDouble: t = "double"; break;
     case OptionType::kString: t = "string"; break;
+    case OptionType::kPath: t = "path"; break;
     case OptionType::kDoubleList: t = "list of double"; break;
     case OptionType::kIntList: t = "list of int"; break;
     case OptionType::kStringList: t = "list of string"; break;
@@ -278,6 +279,22 @@ void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c
 }
 
 void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
+               std::filesystem::path* out) {
+  std::string text;
+  if (!ReadStringNode(n, s, c, d, &text)) return;
+  std::filesystem::path p(text);
+  if (p.is_relative() && !text.empty()) {
+    std::error_code ec;
+    const std::filesystem::path source(n.location().file);
+    if (!n.location().file.empty() && std::filesystem::is_regular_file(source, ec)) {
+      p = source.parent_path() / p;
+    }
+    p = std::filesystem::absolute(p, ec).lexically_normal();
+  }
+  *out = p;
+}
+
+void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
                std::vector<double>* out) {
   ReadList(n, s, c, d, out, [&](const ConfigNode& item, double* v) {
     if (!ReadNumberNode(item, s, c, d, v)) return false;
@@ -313,6 +330,7 @@ ConfigNode WriteValue(double v) {
   return ConfigNode::Scalar(text);
 }
 ConfigNode WriteValue(const std::string& v) { return ConfigNode::Scalar(v, {}, true); }
+ConfigNode WriteValue(const std::filesystem::path& v) { return ConfigNode::Scalar(v.string(), {}, true); }
 
 template <class V>
 ConfigNode WriteListOf(const std::vector<V>& values) {

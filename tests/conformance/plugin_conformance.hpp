@@ -18,7 +18,9 @@ inline void CheckSchemaDocumented(PluginKind kind, const std::string& name) {
     EXPECT_FALSE(f.description.empty()) << "option '" << f.name << "' has no description";
     EXPECT_TRUE(f.required || f.type == OptionType::kSection || !f.default_text.empty()) << f.name;
   }
-  if (kind == PluginKind::kTask) EXPECT_FALSE(e.info->environment.empty()) << "a task must name its environment";
+  if (kind == PluginKind::kTask) {
+    EXPECT_FALSE(e.info->environment.empty()) << "a task must name its environment";
+  }
 }
 
 inline bool HasRequired(const OptionsSchema& schema) {

@@ -118,7 +118,7 @@ TEST(Options, SchemaAndResolvedNode) {
   EXPECT_EQ(schema.Find("sigma0")->default_text, "0.1");
   EXPECT_EQ(schema.Find("sigma0")->RangeText(), "(0, inf)");
   EXPECT_EQ(schema.Find("weights")->TypeText(), "list of double");
-  EXPECT_EQ(schema.Find("target")->default_text, "~");
+  EXPECT_EQ(schema.Find("target")->default_text, "null");
   EXPECT_TRUE(schema.Find("path")->required);
   EXPECT_EQ(schema.Find("inner")->type, OptionType::kSection);
   ASSERT_TRUE(schema.Find("inner")->section);

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -29,7 +30,7 @@
 
 namespace mops {
 
-enum class OptionType { kBool, kInt, kDouble, kString, kDoubleList, kIntList, kStringList, kSection };
+enum class OptionType { kBool, kInt, kDouble, kString, kPath, kDoubleList, kIntList, kStringList, kSection };
 
 struct OptionsSchema;
 
@@ -114,6 +115,10 @@ void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c
                double* out);
 void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
                std::string* out);
+/// A path given relative is taken relative to the directory of the file it is written in (a
+/// preset, an experiment), or to the working directory when it comes from the command line.
+void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
+               std::filesystem::path* out);
 void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
                std::vector<double>* out);
 void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c, Diagnostics& d,
@@ -126,6 +131,7 @@ ConfigNode WriteValue(int v);
 ConfigNode WriteValue(std::int64_t v);
 ConfigNode WriteValue(double v);
 ConfigNode WriteValue(const std::string& v);
+ConfigNode WriteValue(const std::filesystem::path& v);
 ConfigNode WriteValue(const std::vector<double>& v);
 ConfigNode WriteValue(const std::vector<int>& v);
 ConfigNode WriteValue(const std::vector<std::string>& v);
@@ -137,6 +143,7 @@ template <> struct TypeOf<int> { static constexpr OptionType value = OptionType:
 template <> struct TypeOf<std::int64_t> { static constexpr OptionType value = OptionType::kInt; };
 template <> struct TypeOf<double> { static constexpr OptionType value = OptionType::kDouble; };
 template <> struct TypeOf<std::string> { static constexpr OptionType value = OptionType::kString; };
+template <> struct TypeOf<std::filesystem::path> { static constexpr OptionType value = OptionType::kPath; };
 template <> struct TypeOf<std::vector<double>> {
   static constexpr OptionType value = OptionType::kDoubleList;
 };
@@ -196,7 +203,7 @@ class OptionsDeclaration {
   explicit OptionsDeclaration(detail::BoundSchema* bound) : bound_(bound) {}
 
   /// Declares option `name` stored in `member`. Supported member types: bool, int, int64_t,
-  /// double, std::string, vectors of double/int/string, std::optional of a scalar type (null =
+  /// double, std::string, std::filesystem::path, vectors of double/int/string, std::optional of a scalar type (null =
   /// unset), and a nested struct with its own `Declare` (a section).
   template <class V>
   Field Add(std::string name, V T::*member, std::string description) {
@@ -274,7 +281,8 @@ const BoundSchema& BoundSchemaOf() {
     for (std::size_t i = 0; i < b.schema->fields.size(); ++i) {
       OptionSpec& spec = b.schema->fields[i];
       if (!spec.required && spec.type != OptionType::kSection) {
-        spec.default_text = ToFlowYaml(b.bindings[i].write(&defaults));
+        const ConfigNode value = b.bindings[i].write(&defaults);
+        spec.default_text = value.IsNull() ? std::string("null") : ToFlowYaml(value);
       }
     }
     if constexpr (requires(const T& t, OptionChecks& c) { t.Validate(c); }) {

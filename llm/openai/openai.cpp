@@ -1,0 +1,259 @@
+// openai: chat completions over libcurl against any OpenAI-compatible server (OpenAI, vLLM,
+// Ollama, llama.cpp). The API key is read from the environment variable the config names and is
+// never written anywhere: not in logs, transcripts, run directories or error messages.
+#include <curl/curl.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "mops/llm_backend.hpp"
+#include "mops/log.hpp"
+
+namespace mops::llm {
+namespace {
+
+using json = nlohmann::json;
+
+struct OpenAiOptions {
+  std::string base_url = "https://api.openai.com/v1";
+  std::string model = "gpt-4o-mini";
+  double temperature = 0.0;
+  std::optional<std::int64_t> seed;
+  std::optional<std::int64_t> max_tokens;
+  std::string api_key_env = "OPENAI_API_KEY";
+  double connect_timeout_s = 10;
+  double timeout_s = 120;
+  int max_retries = 5;
+  double backoff_initial_s = 2.0;
+  double backoff_max_s = 60.0;
+  bool send_images = true;
+
+  static void Declare(OptionsDeclaration<OpenAiOptions>& d) {
+    d.Add("base_url", &OpenAiOptions::base_url, "Server root; requests go to <base_url>/chat/completions.");
+    d.Add("model", &OpenAiOptions::model, "Model name (the paper: gpt-4o-mini-2024-07-18).");
+    d.Add("temperature", &OpenAiOptions::temperature, "Sampling temperature.").InRange(0, 2);
+    d.Add("seed", &OpenAiOptions::seed, "Sampling seed sent to the server (null: none).");
+    d.Add("max_tokens", &OpenAiOptions::max_tokens, "Reply length limit (null: the server's).");
+    d.Add("api_key_env", &OpenAiOptions::api_key_env,
+          "Environment variable holding the API key (unset or empty: no Authorization header).");
+    d.Add("connect_timeout_s", &OpenAiOptions::connect_timeout_s, "Time to connect.").Above(0);
+    d.Add("timeout_s", &OpenAiOptions::timeout_s, "Time for a whole request.").Above(0);
+    d.Add("max_retries", &OpenAiOptions::max_retries, "Retries after 429, 5xx or a failed connection.").InRange(0, 100);
+    d.Add("backoff_initial_s", &OpenAiOptions::backoff_initial_s,
+          "First wait before a retry (doubled each time) unless the server sends Retry-After.")
+        .AtLeast(0);
+    d.Add("backoff_max_s", &OpenAiOptions::backoff_max_s, "Longest wait between retries.").AtLeast(0);
+    d.Add("send_images", &OpenAiOptions::send_images, "Send images of feedback messages (vision models).");
+  }
+};
+
+std::size_t OnBody(char* data, std::size_t size, std::size_t n, void* user) {
+  static_cast<std::string*>(user)->append(data, size * n);
+  return size * n;
+}
+
+std::size_t OnHeader(char* data, std::size_t size, std::size_t n, void* user) {
+  std::string line(data, size * n);
+  auto* retry_after = static_cast<std::optional<double>*>(user);
+  const std::string key = "retry-after:";
+  std::string lower = line.substr(0, key.size());
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == key) {
+    try {
+      *retry_after = std::stod(line.substr(key.size()));
+    } catch (...) {
+      // an HTTP date: fall back to exponential backoff
+    }
+  }
+  return size * n;
+}
+
+class OpenAi final : public LlmBackend {
+ public:
+  explicit OpenAi(const OpenAiOptions& options) : options_(options) {
+    static std::once_flag once;
+    std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+    while (!options_.base_url.empty() && options_.base_url.back() == '/') options_.base_url.pop_back();
+  }
+
+ protected:
+  void DoComplete(const Conversation& conversation, LlmReply* reply) override {
+    const char* key_env = std::getenv(options_.api_key_env.c_str());
+    const std::string key = key_env ? key_env : "";
+    const std::string url = options_.base_url + "/chat/completions";
+    const std::string body = RequestBody(conversation);
+    double wait = options_.backoff_initial_s;
+    for (int attempt = 0;; ++attempt) {
+      std::string response;
+      std::optional<double> retry_after;
+      long code = 0;
+      const CURLcode rc = Post(url, key, body, &response, &retry_after, &code);
+      const bool retries_left = attempt < options_.max_retries;
+      if (rc == CURLE_OPERATION_TIMEDOUT) {
+        reply->status = LlmStatus::kTimeout;
+        reply->error = "no complete reply from " + url + " within timeout_s = " + Num(options_.timeout_s) + " s";
+        return;
+      }
+      if (rc != CURLE_OK) {
+        reply->status = LlmStatus::kServerError;
+        reply->error = "cannot reach " + url + ": " + curl_easy_strerror(rc);
+        if (!retries_left) return;
+        Sleep(wait, std::nullopt, reply->error, attempt);
+        wait = std::min(wait * 2, options_.backoff_max_s);
+        continue;
+      }
+      if (code == 429 || code >= 500) {
+        reply->status = code == 429 ? LlmStatus::kRateLimited : LlmStatus::kServerError;
+        reply->error = "HTTP " + std::to_string(code) + " from " + url + ": " + ServerMessage(response, key);
+        if (!retries_left) {
+          reply->error += " (gave up after " + std::to_string(attempt + 1) + " attempts)";
+          return;
+        }
+        Sleep(wait, retry_after, reply->error, attempt);
+        wait = std::min(wait * 2, options_.backoff_max_s);
+        continue;
+      }
+      if (code != 200) {
+        reply->status = LlmStatus::kServerError;
+        reply->error = "HTTP " + std::to_string(code) + " from " + url + ": " + ServerMessage(response, key);
+        if (code == 401 || code == 403) reply->error += " (is $" + options_.api_key_env + " set to a valid key?)";
+        return;
+      }
+      Parse(response, key, reply);
+      return;
+    }
+  }
+
+ private:
+  static std::string Num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+
+  std::string RequestBody(const Conversation& conversation) const {
+    json messages = json::array();
+    for (const ChatMessage& m : conversation) {
+      if (m.images.empty() || !options_.send_images) {
+        messages.push_back({{"role", m.role}, {"content", m.content}});
+        continue;
+      }
+      json parts = json::array({{{"type", "text"}, {"text", m.content}}});
+      for (const ImageContent& img : m.images) {
+        parts.push_back({{"type", "image_url"},
+                         {"image_url", {{"url", "data:" + img.mime_type + ";base64," + img.data_base64}}}});
+      }
+      messages.push_back({{"role", m.role}, {"content", parts}});
+    }
+    json body = {{"model", options_.model}, {"messages", messages}, {"temperature", options_.temperature}};
+    if (options_.seed) body["seed"] = *options_.seed;
+    if (options_.max_tokens) body["max_tokens"] = *options_.max_tokens;
+    return body.dump();
+  }
+
+  CURLcode Post(const std::string& url, const std::string& key, const std::string& body, std::string* response,
+                std::optional<double>* retry_after, long* code) const {
+    CURL* curl = curl_easy_init();
+    if (curl == nullptr) return CURLE_FAILED_INIT;
+    curl_slist* headers = curl_slist_append(nullptr, "Content-Type: application/json");
+    std::string auth;
+    if (!key.empty()) {
+      auth = "Authorization: Bearer " + key;
+      headers = curl_slist_append(headers, auth.c_str());
+    }
+    curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+    curl_easy_setopt(curl, CURLOPT_HTTPHEADER, headers);
+    curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body.c_str());
+    curl_easy_setopt(curl, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
+    curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, OnBody);
+    curl_easy_setopt(curl, CURLOPT_WRITEDATA, response);
+    curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, OnHeader);
+    curl_easy_setopt(curl, CURLOPT_HEADERDATA, retry_after);
+    curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(options_.connect_timeout_s * 1000));
+    curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options_.timeout_s * 1000));
+    curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // thread-safe timeouts
+    const CURLcode rc = curl_easy_perform(curl);
+    curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, code);
+    curl_slist_free_all(headers);
+    curl_easy_cleanup(curl);
+    auth.assign(auth.size(), '\0');
+    return rc;
+  }
+
+  static std::string Redact(std::string text, const std::string& key) {
+    if (key.size() >= 4) {
+      for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at)) {
+        text.replace(at, key.size(), "[redacted]");
+      }
+    }
+    return text;
+  }
+
+  static std::string ServerMessage(const std::string& response, const std::string& key) {
+    try {
+      const json j = json::parse(response);
+      if (j.contains("error")) {
+        const json& e = j["error"];
+        if (e.is_object() && e.contains("message") && e["message"].is_string()) return Redact(e["message"], key);
+        if (e.is_string()) return Redact(e.get<std::string>(), key);
+      }
+    } catch (...) {
+    }
+    std::string text = response.substr(0, 300);
+    return Redact(text.empty() ? std::string("(empty body)") : text, key);
+  }
+
+  void Sleep(double wait, std::optional<double> retry_after, const std::string& why, int attempt) const {
+    const double seconds = retry_after ? std::max(0.0, *retry_after) : wait;
+    LogWarning("openai: " + why + "; retry " + std::to_string(attempt + 1) + "/" +
+               std::to_string(options_.max_retries) + " in " + Num(seconds) + " s");
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
+
+  void Parse(const std::string& response, const std::string& key, LlmReply* reply) const {
+    json j;
+    try {
+      j = json::parse(response);
+    } catch (const std::exception&) {
+      reply->status = LlmStatus::kServerError;
+      reply->error = "malformed JSON from " + options_.base_url + ": '" + Redact(response.substr(0, 200), key) + "'";
+      return;
+    }
+    try {
+      const json& message = j.at("choices").at(0).at("message");
+      reply->model = j.value("model", options_.model);
+      if (j.contains("usage") && j["usage"].is_object()) {
+        reply->usage.prompt_tokens = j["usage"].value("prompt_tokens", 0);
+        reply->usage.completion_tokens = j["usage"].value("completion_tokens", 0);
+      }
+      const json& content = message.at("content");
+      if (content.is_null() || (content.is_string() && content.get<std::string>().empty())) {
+        reply->status = LlmStatus::kEmptyReply;
+        reply->error = "the server answered without content" +
+                       (message.contains("refusal") && message["refusal"].is_string()
+                            ? " (refusal: " + message["refusal"].get<std::string>() + ")"
+                            : std::string());
+        return;
+      }
+      reply->text = content.get<std::string>();
+      reply->status = LlmStatus::kOk;
+    } catch (const std::exception& e) {
+      reply->status = LlmStatus::kServerError;
+      reply->error = std::string("the server's reply has no choices[0].message.content (") + e.what() + ")";
+    }
+  }
+
+  OpenAiOptions options_;
+};
+
+}  // namespace
+}  // namespace mops::llm
+
+MOPS_PLUGIN(mops::LlmBackend, "openai", "Chat completions over libcurl (any OpenAI-compatible server)",
+            mops::llm::OpenAi, mops::llm::OpenAiOptions)
