@@ -10,6 +10,7 @@ add_library(mops_framework SHARED
   src/optimizer.cpp
   src/options.cpp
   src/program.cpp
+  src/prompt.cpp
   src/plugin.cpp
   src/registry.cpp
   src/rng.cpp
@@ -33,8 +34,9 @@ set_target_properties(mops_framework PROPERTIES OUTPUT_NAME mops_framework VERSI
 install(TARGETS mops_framework LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 
 find_package(CLI11 REQUIRED)
-add_executable(mops cli/main.cpp cli/bench.cpp)
+add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp)
 target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(mops mops-program-worker)
 install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # --- The program sandbox worker: Debian's CPython (not the pyenv one on PATH), numpy, seccomp. ---

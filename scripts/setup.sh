@@ -5,13 +5,16 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 packages=(
-  build-essential cmake ccache git        # toolchain
+  build-essential cmake ccache git pkg-config  # toolchain
   libboost-dev                            # Boost.DLL (plugins), Boost.Asio thread pool
   libyaml-cpp-dev                         # configs
   nlohmann-json3-dev                      # run records, JSON output
   libcli11-dev                            # the command line
   libeigen3-dev                           # CMA-ES linear algebra
-  libgtest-dev                            # tests
+  pybind11-dev python3-dev python3-numpy  # the program sandbox embeds Debian's CPython (/usr/bin/python3)
+  libseccomp-dev                          # ... and locks it down with seccomp
+  libcurl4-openssl-dev                    # the openai LLM backend
+  libgtest-dev libbenchmark-dev           # tests and benchmarks
   python3-cmaes                           # the peer in benchmarks/ (run with /usr/bin/python3)
 )
 

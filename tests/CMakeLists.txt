@@ -57,7 +57,8 @@ mops_test_executable(mops_unit_tests
   unit/run_record_test.cpp
   unit/loader_test.cpp
   unit/program_test.cpp
-  unit/llm_test.cpp)
+  unit/llm_test.cpp
+  unit/prompt_test.cpp)
 
 mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp

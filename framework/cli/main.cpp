@@ -206,6 +206,7 @@ int main(int argc, char** argv) {
   run->callback(guarded([&] { return Run(flags, file, overrides, out, command_line); }));
 
   AddBenchCommand(app, flags, &exit_code);
+  AddProgramCommand(app, flags, &exit_code);
 
   try {
     app.parse(argc, argv);

@@ -29,7 +29,7 @@ extern char** environ;
 namespace mops {
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps the program's key order
 using Clock = std::chrono::steady_clock;
 
 std::string SignalText(int sig) {

@@ -139,3 +139,31 @@ TEST_F(Cli, BenchOptimizerPrintsJson) {
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+TEST(CliProgram, RunsAProgramAndPrintsItsPlan) {
+  testing::TempDir dir;
+  const auto reply = dir.Write("reply.md",
+                               "Here is the program.\n```python\ndef gen_plan(state, x, sizes):\n"
+                               "    return [Action('draw_line', [x, 0.1, x + sizes[0], 0.1])]\n\n"
+                               "def gen_initial_guess(initial):\n    return {'x': 0.2, 'sizes': [0.1]}\n```\n");
+  auto r = testing::RunCli({"program", "run", "--program", reply.string(), "--skills", "draw_line"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("initial guess: {\"x\":0.2,\"sizes\":[0.1]}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dimension: 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 draw_line(0.2, 0.1, 0.3, 0.1)"), std::string::npos) << r.out;
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "--params", "[0.25, 0.05]"});
+  EXPECT_NE(r.out.find("0 draw_line(0.25, 0.1, 0.3, 0.1)"), std::string::npos) << r.out;
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "--skills", "push_motion"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error (unknown_action): action 0 is 'draw_line'"), std::string::npos) << r.err;
+  const auto no_code = dir.Write("reply.txt", "I cannot help with that.");
+  r = testing::RunCli({"program", "run", "--program", no_code.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("has no ```python block"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace mops

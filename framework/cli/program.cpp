@@ -1,0 +1,196 @@
+// `mops program run`: runs an LLM program outside any optimisation, for people checking an LLM's
+// output by hand.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "mops/config_node.hpp"
+#include "mops/error.hpp"
+#include "mops/log.hpp"
+#include "mops/program.hpp"
+#include "mops/run_record.hpp"
+
+namespace mops::cli {
+namespace {
+
+struct ProgramRun {
+  std::string program;
+  std::string method = "mops";
+  std::string state_file;
+  std::vector<std::string> skills;
+  std::string params;
+  double cpu_seconds = 2.0;
+};
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string ParamText(const ActionParam& p) {
+  if (std::holds_alternative<std::monostate>(p)) return "None";
+  if (const bool* b = std::get_if<bool>(&p)) return *b ? "True" : "False";
+  if (const double* d = std::get_if<double>(&p)) return Num(*d);
+  return "'" + std::get<std::string>(p) + "'";
+}
+
+double NumberOf(const ConfigNode& n, const char* what) {
+  if (!n.IsScalar()) throw ConfigError(n.location(), std::string(what) + " must be a number");
+  try {
+    return std::stod(n.scalar());
+  } catch (...) {
+    throw ConfigError(n.location(), std::string(what) + " must be a number, got '" + n.scalar() + "'");
+  }
+}
+
+ProgramState ReadState(const std::string& file) {
+  ProgramState state;
+  if (file.empty()) return state;
+  const ConfigNode root = LoadYamlFile(file);
+  if (const ConfigNode* c = root.Find("class")) state.class_name = c->scalar();
+  if (const ConfigNode* frames = root.Find("frames")) {
+    for (const ConfigNode& f : frames->items()) {
+      ProgramFrame frame;
+      for (const ConfigNode::Entry& e : f.entries()) {
+        double* fields[] = {&frame.x_pos, &frame.y_pos, &frame.z_pos, &frame.x_rot, &frame.y_rot, &frame.z_rot};
+        const char* names[] = {"x_pos", "y_pos", "z_pos", "x_rot", "y_rot", "z_rot"};
+        bool known = false;
+        for (int i = 0; i < 6; ++i) {
+          if (e.key == names[i]) {
+            *fields[i] = NumberOf(e.value, names[i]);
+            known = true;
+          }
+        }
+        if (e.key == "name") {
+          frame.name = e.value.scalar();
+        } else if (e.key == "size" || e.key == "color") {
+          for (const ConfigNode& v : e.value.items()) (e.key == "size" ? frame.size : frame.color).push_back(NumberOf(v, e.key.c_str()));
+        } else if (!known) {
+          throw ConfigError(e.key_location, "unknown frame field '" + e.key +
+                                                "'; fields: name, x_pos, y_pos, z_pos, x_rot, y_rot, z_rot, size, color");
+        }
+      }
+      state.frames.push_back(frame);
+    }
+  }
+  return state;
+}
+
+// --params: a JSON list of numbers (the flat vector), or the program's own structure.
+void FlattenJson(const nlohmann::json& j, std::vector<double>* out) {
+  if (j.is_number()) {
+    out->push_back(j.get<double>());
+  } else if (j.is_array() || j.is_object()) {
+    for (const auto& item : j) FlattenJson(item, out);
+  }
+}
+
+int Run(const ProgramRun& r) {
+  const std::string text = ReadFile(r.program);
+  std::optional<std::string> code = ExtractCode(text);
+  if (!code) {
+    if (r.program.size() > 3 && r.program.substr(r.program.size() - 3) == ".py") {
+      code = text;
+    } else {
+      std::cerr << "error: " << r.program << " has no ```python block (name a .py file to run plain code)\n";
+      return 1;
+    }
+  }
+  ProgramSpec spec;
+  spec.code = *code;
+  spec.state = ReadState(r.state_file);
+  if (r.state_file.empty()) spec.state.class_name = "DrawState";
+  spec.skills = r.skills;
+  spec.limits.cpu_seconds = r.cpu_seconds;
+  Program::LoadResult loaded = Program::Load(spec);
+  if (loaded.error) {
+    std::cerr << "error (" << ToString(loaded.error.kind) << "): " << loaded.error.message << "\n";
+    return 1;
+  }
+  Program& program = *loaded.program;
+  std::cout << "program: " << r.program << " (defines: ";
+  for (std::size_t i = 0; i < program.functions().size(); ++i) std::cout << (i ? ", " : "") << program.functions()[i];
+  std::cout << ")\nmethod: " << r.method << "\n";
+  std::vector<double> x;
+  ParamPassing passing = ParamPassing::kNone;
+  if (r.method != "cap") {
+    const ProgramParameters p = r.method == "mops" ? program.InitialGuess() : program.Domain();
+    if (p.error) {
+      std::cerr << "error (" << ToString(p.error.kind) << "): " << p.error.message << "\n";
+      return 1;
+    }
+    passing = r.method == "mops" ? ParamPassing::kPositional : ParamPassing::kKeyword;
+    x = p.x0;
+    if (!r.params.empty()) {
+      std::vector<double> given;
+      try {
+        FlattenJson(nlohmann::json::parse(r.params), &given);
+      } catch (const std::exception& e) {
+        std::cerr << "error: --params is not JSON: " << e.what() << "\n";
+        return 2;
+      }
+      if (given.size() != x.size()) {
+        std::cerr << "error: --params has " << given.size() << " numbers; the program has " << x.size()
+                  << " parameters\n";
+        return 2;
+      }
+      x = given;
+    }
+    std::cout << (r.method == "mops" ? "initial guess" : "domain (box centre)") << ": " << program.ParamsToJson(x)
+              << "\ndimension: " << x.size() << "\n";
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      std::cout << "  " << p.names[i] << " = " << Num(x[i]);
+      if (!p.lower.empty()) std::cout << "  in [" << Num(p.lower[i]) << ", " << Num(p.upper[i]) << "]";
+      std::cout << "\n";
+    }
+  }
+  const PlanResult plan = program.Plan(x, passing);
+  if (!plan.output.empty()) std::cout << "output:\n" << plan.output << (plan.output_truncated ? "\n[truncated]\n" : "\n");
+  if (plan.error) {
+    std::cerr << "error (" << ToString(plan.error.kind) << "): " << plan.error.message << "\n";
+    return 1;
+  }
+  std::cout << "plan: " << plan.actions.size() << " actions\n";
+  for (std::size_t i = 0; i < plan.actions.size(); ++i) {
+    const Action& a = plan.actions[i];
+    std::cout << "  " << i << " " << a.name << "(";
+    for (std::size_t k = 0; k < a.params.size(); ++k) std::cout << (k ? ", " : "") << ParamText(a.params[k]);
+    std::cout << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
+  CLI::App* program = app.add_subcommand("program", "Work with LLM programs outside an experiment");
+  program->require_subcommand(1);
+  static ProgramRun options;
+  CLI::App* run = program->add_subcommand(
+      "run", "Run a program (an LLM reply with ```python blocks, or a .py file): its parameters and its plan");
+  run->add_option("--program", options.program, "The reply or .py file")->required()->check(CLI::ExistingFile);
+  run->add_option("--method", options.method, "mops (gen_initial_guess), proc3s (gen_domain) or cap (gen_plan only)")
+      ->check(CLI::IsMember({"mops", "proc3s", "cap"}))
+      ->capture_default_str();
+  run->add_option("--state", options.state_file,
+                  "YAML state: class (DrawState, PushState) and frames [{name, x_pos, y_pos, z_pos, size, color}]")
+      ->check(CLI::ExistingFile);
+  run->add_option("--skills", options.skills, "Allowed action names (default: any)")->delimiter(',');
+  run->add_option("--params", options.params, "JSON: the flat parameter vector, or the program's own structure");
+  run->add_option("--cpu-seconds", options.cpu_seconds, "CPU limit per call")->capture_default_str();
+  run->callback([&flags, exit_code] {
+    SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
+    try {
+      *exit_code = Run(options);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      *exit_code = 2;
+    }
+  });
+}
+
+}  // namespace mops::cli
