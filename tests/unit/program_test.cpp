@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -65,7 +66,8 @@ double Num(const ActionParam& p) { return std::get<double>(p); }
 class RecordedPrograms : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(MOPS_SHARED_DIR) / "reference" / "llm-outputs";
+    const char* shared = std::getenv("MOPS_SHARED_DIR");
+    dir_ = fs::path(shared ? shared : MOPS_SHARED_DIR) / "reference" / "llm-outputs";
     if (!fs::is_directory(dir_)) GTEST_SKIP() << "the reference's recorded programs are not at " << dir_;
   }
   std::string Code(const std::string& file) {
@@ -171,6 +173,7 @@ struct Case {
   ProgramErrorKind kind;
   std::string message;  // a part of the message
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 ProgramError Outcome(const std::string& code, ParamPassing passing = ParamPassing::kNone) {
   ProgramLimits limits;
