@@ -14,6 +14,7 @@ add_library(mops_framework SHARED
   src/plugin.cpp
   src/registry.cpp
   src/rng.cpp
+  src/robot_model.cpp
   src/run_record.cpp
   src/runner.cpp
   src/suggest.cpp
@@ -28,8 +29,8 @@ target_include_directories(mops_framework PUBLIC
 # std::filesystem in Boost.DLL's API (no Boost.Filesystem); part of the plugin ABI, hence PUBLIC.
 target_compile_definitions(mops_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(mops_framework
-  PUBLIC Boost::headers ${CMAKE_DL_LIBS} Threads::Threads
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+  PUBLIC Boost::headers Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 set_target_properties(mops_framework PROPERTIES OUTPUT_NAME mops_framework VERSION ${PROJECT_VERSION} SOVERSION 0)
 install(TARGETS mops_framework LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 

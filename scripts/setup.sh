@@ -10,7 +10,8 @@ packages=(
   libyaml-cpp-dev                         # configs
   nlohmann-json3-dev                      # run records, JSON output
   libcli11-dev                            # the command line
-  libeigen3-dev                           # CMA-ES linear algebra
+  libeigen3-dev                           # linear algebra (CMA-ES, kinematics)
+  libtinyxml2-dev                         # URDF
   pybind11-dev python3-dev python3-numpy  # the program sandbox embeds Debian's CPython (/usr/bin/python3)
   libseccomp-dev                          # ... and locks it down with seccomp
   libcurl4-openssl-dev                    # the openai LLM backend

@@ -58,7 +58,8 @@ mops_test_executable(mops_unit_tests
   unit/loader_test.cpp
   unit/program_test.cpp
   unit/llm_test.cpp
-  unit/prompt_test.cpp)
+  unit/prompt_test.cpp
+  unit/robot_model_test.cpp)
 
 mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp
