@@ -16,9 +16,11 @@ add_library(mops_framework SHARED
   src/rng.cpp
   src/robot_model.cpp
   src/run_record.cpp
+  src/scene.cpp
   src/runner.cpp
   src/suggest.cpp
   src/test_functions.cpp
+  src/trajectory_problem.cpp
   src/transcript.cpp
 )
 add_library(mops::framework ALIAS mops_framework)

@@ -59,7 +59,8 @@ mops_test_executable(mops_unit_tests
   unit/program_test.cpp
   unit/llm_test.cpp
   unit/prompt_test.cpp
-  unit/robot_model_test.cpp)
+  unit/robot_model_test.cpp
+  unit/trajectory_problem_test.cpp)
 
 mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp
