@@ -1,0 +1,312 @@
+// aula: an augmented Lagrangian method over Ceres. The outer loop keeps multipliers for the
+// equalities (lambda) and inequalities (kappa) and a penalty mu; each inner problem is a nonlinear
+// least squares solved by Levenberg-Marquardt with a sparse linear solver:
+//   cost residuals             s P (f - y)
+//   equality h                 sqrt(mu) (h + lambda / mu)
+//   inequality g               sqrt(mu) max(0, g + kappa / mu)
+// after which lambda += mu h, kappa = max(0, kappa + mu g), and mu grows while the violation does not
+// fall fast enough. The Ceres problem is built once and reused by every outer iteration; its
+// residuals read the multipliers from the solve's own state, so Solve is thread-safe.
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "mops/trajectory_problem.hpp"
+#include "mops/trajectory_solver.hpp"
+
+namespace mops::solvers {
+namespace {
+
+struct AulaOptions {
+  double tolerance = 1e-4;
+  int max_outer = 40;
+  int max_inner = 50;
+  double mu0 = 10;
+  double mu_factor = 10;
+  double mu_max = 1e9;
+  double time_limit_s = 10;
+  std::string linear_solver = "sparse_normal_cholesky";
+  bool warm_start = false;
+
+  static void Declare(OptionsDeclaration<AulaOptions>& d) {
+    d.Add("tolerance", &AulaOptions::tolerance, "Largest equality |h| and inequality g allowed at convergence.")
+        .Above(0);
+    d.Add("max_outer", &AulaOptions::max_outer, "Augmented Lagrangian (multiplier) iterations at most.").InRange(1, 1000);
+    d.Add("max_inner", &AulaOptions::max_inner, "Levenberg-Marquardt iterations per outer iteration.").InRange(1, 10000);
+    d.Add("mu0", &AulaOptions::mu0, "Initial penalty.").Above(0);
+    d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth when the violation falls too slowly.").AtLeast(1);
+    d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
+    d.Add("time_limit_s", &AulaOptions::time_limit_s, "Wall-time limit of one solve.").Above(0);
+    d.Add("linear_solver", &AulaOptions::linear_solver, "Ceres linear solver of the inner problems.")
+        .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
+    d.Add("warm_start", &AulaOptions::warm_start,
+          "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype found "
+          "warm starts inside CMA-ES change which optimum it reaches).");
+  }
+};
+
+// What the residual blocks of one solve share.
+struct SolveState {
+  double mu = 10;
+  const TrajectoryProblem* problem = nullptr;
+};
+
+// One objective at one step: its rows, the multipliers of those rows, and the AL transform.
+class ObjectiveBlock final : public ceres::CostFunction {
+ public:
+  ObjectiveBlock(const Objective& o, int step, const TrajectoryProblem& p, SolveState* state, double* multipliers)
+      : o_(o), step_(step), problem_(p), state_(state), multipliers_(multipliers) {
+    set_num_residuals(o.rows());
+    const int order = o.feature->order();
+    for (int k = 0; k <= order; ++k) {
+      const int t = step - order + k;
+      variable_[k] = t >= 0;
+      if (variable_[k]) mutable_parameter_block_sizes()->push_back(p.dofs());
+    }
+  }
+
+  /// The parameter blocks (steps) this block reads, in order.
+  std::vector<int> Steps() const {
+    std::vector<int> steps;
+    const int order = o_.feature->order();
+    for (int k = 0; k <= order; ++k) {
+      if (variable_[k]) steps.push_back(step_ - order + k);
+    }
+    return steps;
+  }
+
+  /// The objective's rows (scaled, projected) at parameters (null: the current trajectory via `x`).
+  bool Rows(double const* const* parameters, Eigen::VectorXd* rows, std::vector<Eigen::MatrixXd>* jac) const {
+    const int order = o_.feature->order();
+    const int n = problem_.dofs();
+    const int d = o_.feature->dimension();
+    const double* q[3];
+    int block = 0;
+    for (int k = 0; k <= order; ++k) q[k] = variable_[k] ? parameters[block++] : problem_.q_start().data();
+    Eigen::VectorXd value(d);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J;
+    double* jp[3] = {nullptr, nullptr, nullptr};
+    if (jac) {
+      J.resize(static_cast<std::size_t>(order + 1));
+      for (int k = 0; k <= order; ++k) {
+        if (!variable_[k]) continue;
+        J[k].resize(d, n);
+        jp[k] = J[k].data();
+      }
+    }
+    o_.feature->Evaluate(q, problem_.dt(), value.data(), jp);
+    if (o_.target.size()) value -= o_.target;
+    *rows = o_.projection.size() ? Eigen::VectorXd(o_.projection * value) : value;
+    *rows *= o_.scale;
+    if (!rows->allFinite()) return false;
+    if (jac) {
+      jac->clear();
+      for (int k = 0; k <= order; ++k) {
+        if (!variable_[k]) continue;
+        Eigen::MatrixXd m = o_.projection.size() ? Eigen::MatrixXd(o_.projection * J[k]) : Eigen::MatrixXd(J[k]);
+        m *= o_.scale;
+        if (!m.allFinite()) return false;
+        jac->push_back(std::move(m));
+      }
+    }
+    return true;
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    Eigen::VectorXd rows;
+    std::vector<Eigen::MatrixXd> J;
+    if (!Rows(parameters, &rows, jacobians ? &J : nullptr)) return false;
+    const int m = static_cast<int>(rows.size());
+    const double mu = state_->mu, sqrt_mu = std::sqrt(mu);
+    Eigen::VectorXd weight = Eigen::VectorXd::Ones(m);
+    for (int i = 0; i < m; ++i) {
+      switch (o_.type) {
+        case ObjectiveType::kCost:
+          residuals[i] = rows[i];
+          break;
+        case ObjectiveType::kEq:
+          residuals[i] = sqrt_mu * (rows[i] + multipliers_[i] / mu);
+          weight[i] = sqrt_mu;
+          break;
+        case ObjectiveType::kIneq: {
+          const double shifted = rows[i] + multipliers_[i] / mu;
+          residuals[i] = shifted > 0 ? sqrt_mu * shifted : 0.0;
+          weight[i] = shifted > 0 ? sqrt_mu : 0.0;
+          break;
+        }
+      }
+    }
+    if (jacobians) {
+      for (std::size_t b = 0; b < J.size(); ++b) {
+        if (jacobians[b] == nullptr) continue;
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[b], m, J[b].cols());
+        out = weight.asDiagonal() * J[b];
+      }
+    }
+    return true;
+  }
+
+  const Objective& objective() const { return o_; }
+
+ private:
+  const Objective& o_;
+  int step_;
+  const TrajectoryProblem& problem_;
+  SolveState* state_;
+  double* multipliers_;
+  bool variable_[3] = {false, false, false};
+};
+
+class Aula final : public TrajectorySolver {
+ public:
+  explicit Aula(const AulaOptions& options) : options_(options) {}
+
+ protected:
+  void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start, SolveResult* result) const override {
+    const auto start = std::chrono::steady_clock::now();
+    Trajectory x = options_.warm_start && warm_start && warm_start->steps == problem.steps() &&
+                           warm_start->dofs == problem.dofs()
+                       ? *warm_start
+                       : problem.initial_guess();
+    SolveState state;
+    state.mu = options_.mu0;
+    state.problem = &problem;
+
+    // Multipliers: one per row of every constrained (objective, step).
+    std::size_t total_rows = 0;
+    for (const Objective& o : problem.objectives()) {
+      if (o.type != ObjectiveType::kCost) total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
+    }
+    std::vector<double> multipliers(total_rows, 0.0);
+
+    ceres::Problem::Options problem_options;
+    problem_options.enable_fast_removal = false;
+    ceres::Problem ceres_problem(problem_options);
+    for (int t = 0; t < problem.steps(); ++t) ceres_problem.AddParameterBlock(x.row(t), problem.dofs());
+    std::vector<const ObjectiveBlock*> constrained;
+    std::vector<double*> constrained_multipliers;
+    std::size_t used = 0;
+    for (const Objective& o : problem.objectives()) {
+      for (int t = o.first_step; t <= o.last_step; ++t) {
+        double* mult = nullptr;
+        if (o.type != ObjectiveType::kCost) {
+          mult = multipliers.data() + used;
+          used += static_cast<std::size_t>(o.rows());
+        }
+        auto* block = new ObjectiveBlock(o, t, problem, &state, mult);
+        std::vector<double*> params;
+        for (int s : block->Steps()) params.push_back(x.row(s));
+        if (params.empty()) {
+          delete block;  // depends on the fixed prefix only
+          continue;
+        }
+        ceres_problem.AddResidualBlock(block, nullptr, params);
+        if (mult) {
+          constrained.push_back(block);
+          constrained_multipliers.push_back(mult);
+        }
+      }
+    }
+
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = options_.linear_solver == "dense_qr"                ? ceres::DENSE_QR
+                            : options_.linear_solver == "dense_normal_cholesky" ? ceres::DENSE_NORMAL_CHOLESKY
+                                                                                : ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = options_.max_inner;
+    so.function_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+
+    double previous_violation = INFINITY;
+    double best_violation = INFINITY;
+    int stalled = 0;
+    int iterations = 0;
+    for (int outer = 0; outer < options_.max_outer; ++outer) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (elapsed > options_.time_limit_s) {
+        Finish(problem, x, SolveStatus::kTimeLimit, "time limit reached", iterations, result);
+        return;
+      }
+      so.max_solver_time_in_seconds = options_.time_limit_s - elapsed;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &ceres_problem, &summary);
+      iterations += static_cast<int>(summary.iterations.size());
+      if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
+        Finish(problem, x, SolveStatus::kNumericalFailure, "inner solve failed: " + summary.message, iterations, result);
+        return;
+      }
+      // Multiplier update and violation.
+      double violation = 0;
+      for (std::size_t b = 0; b < constrained.size(); ++b) {
+        const ObjectiveBlock& block = *constrained[b];
+        std::vector<const double*> params;
+        for (int s : block.Steps()) params.push_back(x.row(s));
+        Eigen::VectorXd rows;
+        if (!block.Rows(params.data(), &rows, nullptr)) {
+          Finish(problem, x, SolveStatus::kNumericalFailure, "a constraint is not finite at the solution", iterations, result);
+          return;
+        }
+        double* mult = constrained_multipliers[b];
+        for (int i = 0; i < rows.size(); ++i) {
+          if (block.objective().type == ObjectiveType::kEq) {
+            violation = std::max(violation, std::abs(rows[i]));
+            mult[i] += state.mu * rows[i];
+          } else {
+            violation = std::max(violation, rows[i]);
+            mult[i] = std::max(0.0, mult[i] + state.mu * rows[i]);
+          }
+        }
+      }
+      if (violation <= options_.tolerance) {
+        Finish(problem, x, SolveStatus::kConverged, "", iterations, result);
+        return;
+      }
+      // Infeasible: the violation stopped falling although the penalty is at its largest.
+      if (violation > 0.99 * best_violation && state.mu >= options_.mu_max) {
+        if (++stalled >= 3) {
+          Finish(problem, x, SolveStatus::kInfeasible,
+                 "constraint violation stalled at " + std::to_string(violation) + " with the largest penalty", iterations,
+                 result);
+          return;
+        }
+      } else {
+        stalled = 0;
+      }
+      best_violation = std::min(best_violation, violation);
+      if (violation > 0.25 * previous_violation) state.mu = std::min(state.mu * options_.mu_factor, options_.mu_max);
+      previous_violation = violation;
+    }
+    Finish(problem, x, SolveStatus::kIterationLimit, "outer iteration limit reached", iterations, result);
+  }
+
+ private:
+  void Finish(const TrajectoryProblem& problem, Trajectory x, SolveStatus status, std::string message, int iterations,
+              SolveResult* result) const {
+    const ProblemEvaluation e = problem.Evaluate(x);
+    result->status = status;
+    if (status == SolveStatus::kConverged && (e.max_eq_violation > options_.tolerance || e.max_ineq_violation > options_.tolerance)) {
+      result->status = SolveStatus::kIterationLimit;
+    }
+    result->message = std::move(message);
+    result->cost = e.cost;
+    result->max_eq_violation = e.max_eq_violation;
+    result->max_ineq_violation = e.max_ineq_violation;
+    result->iterations = iterations;
+    result->trajectory = std::move(x);
+  }
+
+  AulaOptions options_;
+};
+
+}  // namespace
+}  // namespace mops::solvers
+
+MOPS_PLUGIN(mops::TrajectorySolver, "aula", "Augmented Lagrangian over Ceres (Levenberg-Marquardt, sparse Cholesky)",
+            mops::solvers::Aula, mops::solvers::AulaOptions)
