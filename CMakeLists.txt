@@ -58,3 +58,4 @@ if(MOPS_BUILD_BENCHMARKS)
 endif()
 
 install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/configs")
+install(DIRECTORY assets/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/assets")

@@ -1,6 +1,7 @@
 configure_file(include/mops/version.hpp.in "${PROJECT_BINARY_DIR}/generated/include/mops/version.hpp" @ONLY)
 
 add_library(mops_framework SHARED
+  src/benchmark_problems.cpp
   src/config_node.cpp
   src/error.cpp
   src/evaluation.cpp
@@ -29,7 +30,8 @@ target_include_directories(mops_framework PUBLIC
   "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 # std::filesystem in Boost.DLL's API (no Boost.Filesystem); part of the plugin ABI, hence PUBLIC.
-target_compile_definitions(mops_framework PUBLIC BOOST_DLL_USE_STD_FS)
+target_compile_definitions(mops_framework PUBLIC BOOST_DLL_USE_STD_FS
+  PRIVATE MOPS_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(mops_framework
   PUBLIC Boost::headers Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)

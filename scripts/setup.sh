@@ -12,6 +12,7 @@ packages=(
   libcli11-dev                            # the command line
   libeigen3-dev                           # linear algebra (CMA-ES, kinematics)
   libtinyxml2-dev                         # URDF
+  libceres-dev                            # the aula trajectory solver
   pybind11-dev python3-dev python3-numpy  # the program sandbox embeds Debian's CPython (/usr/bin/python3)
   libseccomp-dev                          # ... and locks it down with seccomp
   libcurl4-openssl-dev                    # the openai LLM backend

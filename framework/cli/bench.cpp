@@ -12,7 +12,9 @@
 #include "mops/log.hpp"
 #include "mops/optimizer.hpp"
 #include "mops/registry.hpp"
+#include "mops/benchmark_problems.hpp"
 #include "mops/test_functions.hpp"
+#include "mops/trajectory_solver.hpp"
 
 namespace mops::cli {
 namespace {
@@ -69,7 +71,7 @@ int RunOptimizerBench(const GlobalFlags& flags, const OptimizerBench& b) {
   int successes = 0;
   ParallelEvaluator evaluator(1);
   const std::string function = b.function;
-  const Objective objective = [&function](const std::vector<double>& x, std::int64_t) {
+  const ObjectiveFunction objective = [&function](const std::vector<double>& x, std::int64_t) {
     return EvaluateTestFunction(function, x.data(), static_cast<int>(x.size()));
   };
   nlohmann::json runs = nlohmann::json::array();
@@ -115,6 +117,51 @@ int RunOptimizerBench(const GlobalFlags& flags, const OptimizerBench& b) {
   return 0;
 }
 
+struct SolverBench {
+  std::string problem = "keyframes";
+  std::string solver = "aula";
+  int steps = 0;
+  int repeats = 11;
+  std::vector<std::string> sets;
+};
+
+int RunSolverBench(const GlobalFlags& flags, const SolverBench& b) {
+  std::vector<std::filesystem::path> dirs;
+  for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
+  const PluginRegistry registry = PluginRegistry::Scan(dirs);
+  ConfigNode options = ConfigNode::Map(SourceLocation{"command line", 0, 0});
+  for (const std::string& s : b.sets) {
+    const Override o = ParseOverride(s);
+    options.Set(o.path.back(), o.value, o.where);
+  }
+  PluginPtr<TrajectorySolver> solver = registry.Create<TrajectorySolver>(
+      b.solver, &options, OptionsContext{"solver.options", "solver/" + b.solver, SourceLocation{"command line", 0, 0}});
+  const TrajectoryProblem problem = MakeBenchmarkProblem(b.problem, b.steps);
+  std::vector<double> ms;
+  SolveResult last;
+  for (int r = 0; r < b.repeats; ++r) {
+    last = solver->Solve(problem);  // cold: every solve starts from the problem's initial guess
+    ms.push_back(1e3 * last.seconds);
+  }
+  nlohmann::json j;
+  j["problem"] = b.problem;
+  j["solver"] = b.solver;
+  j["steps"] = problem.steps();
+  j["dofs"] = problem.dofs();
+  j["repeats"] = b.repeats;
+  j["median_ms"] = Quantile(ms, 0.5);
+  j["min_ms"] = Quantile(ms, 0.0);
+  j["max_ms"] = Quantile(ms, 1.0);
+  j["iterations"] = last.iterations;
+  j["cost"] = last.cost;
+  j["max_eq_violation"] = last.max_eq_violation;
+  j["max_ineq_violation"] = last.max_ineq_violation;
+  j["status"] = std::string(ToString(last.status));
+  if (!last.message.empty()) j["message"] = last.message;
+  std::cout << j.dump(2) << std::endl;
+  return last.status == SolveStatus::kConverged ? 0 : 1;
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
@@ -133,6 +180,26 @@ void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   opt->add_option("--sigma0", b->sigma0, "The optimiser's sigma0 option")->capture_default_str();
   opt->add_option("--budget", b->budget, "Evaluations per seed")->capture_default_str()->check(CLI::PositiveNumber);
   opt->add_option("--set", b->sets, "Optimizer option key=value (repeatable)");
+  static SolverBench solver_options;
+  SolverBench* sb = &solver_options;
+  CLI::App* sol = bench->add_subcommand("solver", "A trajectory solver on a benchmark problem (cold solves)");
+  sol->add_option("--problem", sb->problem, "keyframes, push or stroke")->capture_default_str();
+  sol->add_option("--solver", sb->solver, "Solver plugin")->capture_default_str();
+  sol->add_option("--steps", sb->steps, "Time steps (0: the problem's default)")->capture_default_str();
+  sol->add_option("--repeats", sb->repeats, "Solves; the median time is reported")->capture_default_str()->check(CLI::PositiveNumber);
+  sol->add_option("--set", sb->sets, "Solver option key=value (repeatable)");
+  sol->callback([&flags, sb, exit_code] {
+    SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
+    try {
+      *exit_code = RunSolverBench(flags, *sb);
+    } catch (const ConfigError& e) {
+      std::cerr << "error: invalid option\n" << e.what() << "\n";
+      *exit_code = 2;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      *exit_code = 2;
+    }
+  });
   opt->callback([&flags, b, exit_code] {
     SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
     try {

@@ -15,7 +15,7 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-EvaluationRecord EvaluateOne(const std::vector<double>& x, std::int64_t index, const Objective& objective,
+EvaluationRecord EvaluateOne(const std::vector<double>& x, std::int64_t index, const ObjectiveFunction& objective,
                              double penalty) {
   EvaluationRecord r;
   r.index = index;
@@ -55,7 +55,7 @@ ParallelEvaluator::ParallelEvaluator(int workers)
 ParallelEvaluator::~ParallelEvaluator() = default;
 
 std::vector<EvaluationRecord> ParallelEvaluator::Evaluate(const std::vector<std::vector<double>>& xs,
-                                                          std::int64_t first_index, const Objective& objective,
+                                                          std::int64_t first_index, const ObjectiveFunction& objective,
                                                           double penalty) {
   std::vector<EvaluationRecord> records(xs.size());
   if (!pool_ || xs.size() <= 1) {
@@ -75,7 +75,7 @@ std::vector<EvaluationRecord> ParallelEvaluator::Evaluate(const std::vector<std:
   return records;
 }
 
-MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const Objective& objective,
+MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const ObjectiveFunction& objective,
                         ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch) {
   MinimizeResult result;
   const auto start = Clock::now();

@@ -41,7 +41,7 @@ RunOutcome RunBbo(const Experiment& experiment, const PluginRegistry& registry, 
   problem.budget = s.run.budget;
   problem.target = s.benchmark.target;
   const std::string function = s.benchmark.function;
-  const Objective objective = [&function](const std::vector<double>& x, std::int64_t) {
+  const ObjectiveFunction objective = [&function](const std::vector<double>& x, std::int64_t) {
     return EvaluateTestFunction(function, x.data(), static_cast<int>(x.size()));
   };
 

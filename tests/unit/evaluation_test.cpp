@@ -19,7 +19,7 @@ std::vector<EvaluationRecord> RunWith(int workers, const std::string& optimizer)
   problem.x0.assign(6, 2.0);
   problem.budget = 600;
   std::vector<EvaluationRecord> all;
-  const Objective f = [](const std::vector<double>& x, std::int64_t index) {
+  const ObjectiveFunction f = [](const std::vector<double>& x, std::int64_t index) {
     if (index % 17 == 5) throw std::runtime_error("evaluation " + std::to_string(index) + " failed");
     if (index % 23 == 7) return std::nan("");
     return EvaluateTestFunction("rastrigin", x.data(), static_cast<int>(x.size()));

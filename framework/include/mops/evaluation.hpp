@@ -15,7 +15,7 @@ namespace mops {
 /// One candidate's cost. `index` is the candidate's global evaluation number (0-based), so an
 /// objective that needs randomness can derive it from the index and stay independent of threads.
 /// It may throw: the engine records the error and uses the penalty.
-using Objective = std::function<double(const std::vector<double>& x, std::int64_t index)>;
+using ObjectiveFunction = std::function<double(const std::vector<double>& x, std::int64_t index)>;
 
 struct EvaluationRecord {
   std::int64_t index = 0;
@@ -40,7 +40,7 @@ class ParallelEvaluator {
   /// Evaluates xs[i] as evaluation `first_index + i`, in parallel; returns the records in order.
   /// An exception or a NaN becomes `penalty` with the error recorded.
   std::vector<EvaluationRecord> Evaluate(const std::vector<std::vector<double>>& xs, std::int64_t first_index,
-                                         const Objective& objective, double penalty);
+                                         const ObjectiveFunction& objective, double penalty);
 
  private:
   struct Pool;
@@ -61,7 +61,7 @@ struct MinimizeResult {
 using BatchCallback = std::function<void(const std::vector<EvaluationRecord>& batch, const Optimizer& optimizer)>;
 
 /// Initialize, then ask/evaluate/tell until the optimiser stops.
-MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const Objective& objective,
+MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const ObjectiveFunction& objective,
                         ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {});
 
 }  // namespace mops
