@@ -22,12 +22,13 @@ namespace {
 struct AulaOptions {
   double tolerance = 1e-4;
   int max_outer = 40;
-  int max_inner = 50;
-  double mu0 = 10;
+  int max_inner = 10;
+  double mu0 = 1000;
   double mu_factor = 10;
   double mu_max = 1e9;
   double time_limit_s = 10;
   std::string linear_solver = "sparse_normal_cholesky";
+  std::string sparse_library = "eigen_sparse";
   bool warm_start = false;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
@@ -41,11 +42,15 @@ struct AulaOptions {
     d.Add("time_limit_s", &AulaOptions::time_limit_s, "Wall-time limit of one solve.").Above(0);
     d.Add("linear_solver", &AulaOptions::linear_solver, "Ceres linear solver of the inner problems.")
         .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
+    d.Add("sparse_library", &AulaOptions::sparse_library, "Sparse Cholesky of sparse_normal_cholesky.")
+        .OneOf({"eigen_sparse", "suite_sparse"});
     d.Add("warm_start", &AulaOptions::warm_start,
           "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype found "
           "warm starts inside CMA-ES change which optimum it reaches).");
   }
 };
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // What the residual blocks of one solve share.
 struct SolveState {
@@ -60,11 +65,19 @@ class ObjectiveBlock final : public ceres::CostFunction {
       : o_(o), step_(step), problem_(p), state_(state), multipliers_(multipliers) {
     set_num_residuals(o.rows());
     const int order = o.feature->order();
+    const int d = o.feature->dimension(), n = p.dofs();
     for (int k = 0; k <= order; ++k) {
       const int t = step - order + k;
       variable_[k] = t >= 0;
-      if (variable_[k]) mutable_parameter_block_sizes()->push_back(p.dofs());
+      feature_jac_[k].resize(static_cast<std::size_t>(d * n));
+      if (variable_[k]) {
+        mutable_parameter_block_sizes()->push_back(n);
+        jac_.emplace_back(o.rows(), n);
+      }
     }
+    value_.resize(d);
+    rows_.resize(o.rows());
+    weight_.resize(o.rows());
   }
 
   /// The parameter blocks (steps) this block reads, in order.
@@ -77,72 +90,74 @@ class ObjectiveBlock final : public ceres::CostFunction {
     return steps;
   }
 
-  /// The objective's rows (scaled, projected) at parameters (null: the current trajectory via `x`).
-  bool Rows(double const* const* parameters, Eigen::VectorXd* rows, std::vector<Eigen::MatrixXd>* jac) const {
+  /// The objective's rows (scaled, projected) into rows_, and with `jacobians` their Jacobians into
+  /// jac_[k] (rows x n, row-major) for each variable block k. Uses the block's scratch space: a
+  /// solve evaluates its blocks on one thread.
+  bool Rows(double const* const* parameters, bool jacobians) const {
     const int order = o_.feature->order();
     const int n = problem_.dofs();
     const int d = o_.feature->dimension();
     const double* q[3];
-    int block = 0;
-    for (int k = 0; k <= order; ++k) q[k] = variable_[k] ? parameters[block++] : problem_.q_start().data();
-    Eigen::VectorXd value(d);
-    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J;
     double* jp[3] = {nullptr, nullptr, nullptr};
-    if (jac) {
-      J.resize(static_cast<std::size_t>(order + 1));
-      for (int k = 0; k <= order; ++k) {
-        if (!variable_[k]) continue;
-        J[k].resize(d, n);
-        jp[k] = J[k].data();
-      }
+    int block = 0;
+    for (int k = 0; k <= order; ++k) {
+      q[k] = variable_[k] ? parameters[block++] : problem_.q_start().data();
+      if (jacobians && variable_[k]) jp[k] = feature_jac_[k].data();
     }
-    o_.feature->Evaluate(q, problem_.dt(), value.data(), jp);
-    if (o_.target.size()) value -= o_.target;
-    *rows = o_.projection.size() ? Eigen::VectorXd(o_.projection * value) : value;
-    *rows *= o_.scale;
-    if (!rows->allFinite()) return false;
-    if (jac) {
-      jac->clear();
+    o_.feature->Evaluate(q, problem_.dt(), value_.data(), jp);
+    if (o_.target.size()) value_ -= o_.target;
+    if (o_.projection.size()) {
+      rows_.noalias() = o_.scale * (o_.projection * value_);
+    } else {
+      rows_ = o_.scale * value_;
+    }
+    if (!rows_.allFinite()) return false;
+    if (jacobians) {
+      block = 0;
       for (int k = 0; k <= order; ++k) {
         if (!variable_[k]) continue;
-        Eigen::MatrixXd m = o_.projection.size() ? Eigen::MatrixXd(o_.projection * J[k]) : Eigen::MatrixXd(J[k]);
-        m *= o_.scale;
-        if (!m.allFinite()) return false;
-        jac->push_back(std::move(m));
+        Eigen::Map<const RowMatrix> J(feature_jac_[k].data(), d, n);
+        if (o_.projection.size()) {
+          jac_[block].noalias() = o_.scale * (o_.projection * J);
+        } else {
+          jac_[block] = o_.scale * J;
+        }
+        if (!jac_[block].allFinite()) return false;
+        ++block;
       }
     }
     return true;
   }
+  const Eigen::VectorXd& rows() const { return rows_; }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    Eigen::VectorXd rows;
-    std::vector<Eigen::MatrixXd> J;
-    if (!Rows(parameters, &rows, jacobians ? &J : nullptr)) return false;
-    const int m = static_cast<int>(rows.size());
+    if (!Rows(parameters, jacobians != nullptr)) return false;
+    const int m = static_cast<int>(rows_.size());
     const double mu = state_->mu, sqrt_mu = std::sqrt(mu);
-    Eigen::VectorXd weight = Eigen::VectorXd::Ones(m);
     for (int i = 0; i < m; ++i) {
+      double w = 1;
       switch (o_.type) {
         case ObjectiveType::kCost:
-          residuals[i] = rows[i];
+          residuals[i] = rows_[i];
           break;
         case ObjectiveType::kEq:
-          residuals[i] = sqrt_mu * (rows[i] + multipliers_[i] / mu);
-          weight[i] = sqrt_mu;
+          residuals[i] = sqrt_mu * (rows_[i] + multipliers_[i] / mu);
+          w = sqrt_mu;
           break;
         case ObjectiveType::kIneq: {
-          const double shifted = rows[i] + multipliers_[i] / mu;
+          const double shifted = rows_[i] + multipliers_[i] / mu;
           residuals[i] = shifted > 0 ? sqrt_mu * shifted : 0.0;
-          weight[i] = shifted > 0 ? sqrt_mu : 0.0;
+          w = shifted > 0 ? sqrt_mu : 0.0;
           break;
         }
       }
+      weight_[i] = w;
     }
     if (jacobians) {
-      for (std::size_t b = 0; b < J.size(); ++b) {
+      for (std::size_t b = 0; b < jac_.size(); ++b) {
         if (jacobians[b] == nullptr) continue;
-        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[b], m, J[b].cols());
-        out = weight.asDiagonal() * J[b];
+        Eigen::Map<RowMatrix> out(jacobians[b], m, problem_.dofs());
+        out.noalias() = weight_.asDiagonal() * jac_[b];
       }
     }
     return true;
@@ -157,6 +172,10 @@ class ObjectiveBlock final : public ceres::CostFunction {
   SolveState* state_;
   double* multipliers_;
   bool variable_[3] = {false, false, false};
+  // Scratch space (see Rows).
+  mutable std::vector<double> feature_jac_[3];
+  mutable Eigen::VectorXd value_, rows_, weight_;
+  mutable std::vector<RowMatrix> jac_;
 };
 
 class Aula final : public TrajectorySolver {
@@ -216,6 +235,8 @@ class Aula final : public TrajectorySolver {
     so.linear_solver_type = options_.linear_solver == "dense_qr"                ? ceres::DENSE_QR
                             : options_.linear_solver == "dense_normal_cholesky" ? ceres::DENSE_NORMAL_CHOLESKY
                                                                                 : ceres::SPARSE_NORMAL_CHOLESKY;
+    so.sparse_linear_algebra_library_type =
+        options_.sparse_library == "suite_sparse" ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
     so.max_num_iterations = options_.max_inner;
     so.function_tolerance = 1e-10;
     so.gradient_tolerance = 1e-12;
@@ -248,12 +269,12 @@ class Aula final : public TrajectorySolver {
         const ObjectiveBlock& block = *constrained[b];
         std::vector<const double*> params;
         for (int s : block.Steps()) params.push_back(x.row(s));
-        Eigen::VectorXd rows;
-        if (!block.Rows(params.data(), &rows, nullptr)) {
+        if (!block.Rows(params.data(), false)) {
           Finish(problem, x, SolveStatus::kNumericalFailure, "a constraint is not finite at the solution", iterations, result);
           return;
         }
         double* mult = constrained_multipliers[b];
+        const Eigen::VectorXd& rows = block.rows();
         for (int i = 0; i < rows.size(); ++i) {
           if (block.objective().type == ObjectiveType::kEq) {
             violation = std::max(violation, std::abs(rows[i]));
