@@ -394,4 +394,57 @@ ProblemEvaluation TrajectoryProblem::Evaluate(const Trajectory& x) const {
   return e;
 }
 
+TermEvaluator::TermEvaluator(const TrajectoryProblem& problem, int objective, int step)
+    : problem_(&problem), objective_(&problem.objectives().at(static_cast<std::size_t>(objective))), step_(step) {
+  const int order = objective_->feature->order();
+  const int d = objective_->feature->dimension(), n = problem.dofs();
+  for (int k = 0; k <= order; ++k) {
+    const int t = step - order + k;
+    variable_[k] = t >= 0;
+    if (variable_[k]) steps_.push_back(t);
+    feature_jac_[k].resize(static_cast<std::size_t>(d * n));
+  }
+  value_.resize(d);
+}
+
+bool TermEvaluator::Evaluate(const double* const* q, double* rows, double* const* jacobians) const {
+  const Objective& o = *objective_;
+  const int order = o.feature->order();
+  const int n = problem_->dofs(), d = o.feature->dimension(), m = o.rows();
+  const double* configurations[3];
+  double* jp[3] = {nullptr, nullptr, nullptr};
+  int block = 0;
+  for (int k = 0; k <= order; ++k) {
+    configurations[k] = variable_[k] ? q[block] : problem_->q_start().data();
+    if (variable_[k] && jacobians && jacobians[block]) jp[k] = feature_jac_[k].data();
+    if (variable_[k]) ++block;
+  }
+  o.feature->Evaluate(configurations, problem_->dt(), value_.data(), jp);
+  if (o.target.size()) value_ -= o.target;
+  Eigen::Map<Eigen::VectorXd> r(rows, m);
+  if (o.projection.size()) {
+    r.noalias() = o.scale * (o.projection * value_);
+  } else {
+    r = o.scale * value_;
+  }
+  if (!r.allFinite()) return false;
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  block = 0;
+  for (int k = 0; k <= order; ++k) {
+    if (!variable_[k]) continue;
+    if (jacobians && jacobians[block]) {
+      Eigen::Map<const RowMatrix> J(feature_jac_[k].data(), d, n);
+      Eigen::Map<RowMatrix> out(jacobians[block], m, n);
+      if (o.projection.size()) {
+        out.noalias() = o.scale * (o.projection * J);
+      } else {
+        out = o.scale * J;
+      }
+      if (!out.allFinite()) return false;
+    }
+    ++block;
+  }
+  return true;
+}
+
 }  // namespace mops

@@ -50,132 +50,62 @@ struct AulaOptions {
   }
 };
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 // What the residual blocks of one solve share.
 struct SolveState {
   double mu = 10;
   const TrajectoryProblem* problem = nullptr;
 };
 
-// One objective at one step: its rows, the multipliers of those rows, and the AL transform.
+// One objective at one step with the augmented Lagrangian transform of its rows.
 class ObjectiveBlock final : public ceres::CostFunction {
  public:
-  ObjectiveBlock(const Objective& o, int step, const TrajectoryProblem& p, SolveState* state, double* multipliers)
-      : o_(o), step_(step), problem_(p), state_(state), multipliers_(multipliers) {
-    set_num_residuals(o.rows());
-    const int order = o.feature->order();
-    const int d = o.feature->dimension(), n = p.dofs();
-    for (int k = 0; k <= order; ++k) {
-      const int t = step - order + k;
-      variable_[k] = t >= 0;
-      feature_jac_[k].resize(static_cast<std::size_t>(d * n));
-      if (variable_[k]) {
-        mutable_parameter_block_sizes()->push_back(n);
-        jac_.emplace_back(o.rows(), n);
-      }
-    }
-    value_.resize(d);
-    rows_.resize(o.rows());
-    weight_.resize(o.rows());
+  ObjectiveBlock(const TrajectoryProblem& p, int objective, int step, SolveState* state, double* multipliers)
+      : term_(p, objective, step), state_(state), multipliers_(multipliers) {
+    set_num_residuals(term_.rows());
+    for (std::size_t i = 0; i < term_.steps().size(); ++i) mutable_parameter_block_sizes()->push_back(p.dofs());
+    rows_.resize(term_.rows());
   }
 
-  /// The parameter blocks (steps) this block reads, in order.
-  std::vector<int> Steps() const {
-    std::vector<int> steps;
-    const int order = o_.feature->order();
-    for (int k = 0; k <= order; ++k) {
-      if (variable_[k]) steps.push_back(step_ - order + k);
-    }
-    return steps;
-  }
-
-  /// The objective's rows (scaled, projected) into rows_, and with `jacobians` their Jacobians into
-  /// jac_[k] (rows x n, row-major) for each variable block k. Uses the block's scratch space: a
-  /// solve evaluates its blocks on one thread.
-  bool Rows(double const* const* parameters, bool jacobians) const {
-    const int order = o_.feature->order();
-    const int n = problem_.dofs();
-    const int d = o_.feature->dimension();
-    const double* q[3];
-    double* jp[3] = {nullptr, nullptr, nullptr};
-    int block = 0;
-    for (int k = 0; k <= order; ++k) {
-      q[k] = variable_[k] ? parameters[block++] : problem_.q_start().data();
-      if (jacobians && variable_[k]) jp[k] = feature_jac_[k].data();
-    }
-    o_.feature->Evaluate(q, problem_.dt(), value_.data(), jp);
-    if (o_.target.size()) value_ -= o_.target;
-    if (o_.projection.size()) {
-      rows_.noalias() = o_.scale * (o_.projection * value_);
-    } else {
-      rows_ = o_.scale * value_;
-    }
-    if (!rows_.allFinite()) return false;
-    if (jacobians) {
-      block = 0;
-      for (int k = 0; k <= order; ++k) {
-        if (!variable_[k]) continue;
-        Eigen::Map<const RowMatrix> J(feature_jac_[k].data(), d, n);
-        if (o_.projection.size()) {
-          jac_[block].noalias() = o_.scale * (o_.projection * J);
-        } else {
-          jac_[block] = o_.scale * J;
-        }
-        if (!jac_[block].allFinite()) return false;
-        ++block;
-      }
-    }
-    return true;
-  }
+  const TermEvaluator& term() const { return term_; }
   const Eigen::VectorXd& rows() const { return rows_; }
+  /// The rows at `q` (one configuration per term step), without the AL transform.
+  bool Rows(double const* const* q) const { return term_.Evaluate(q, rows_.data(), nullptr); }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    if (!Rows(parameters, jacobians != nullptr)) return false;
+    if (!term_.Evaluate(parameters, rows_.data(), jacobians)) return false;
     const int m = static_cast<int>(rows_.size());
     const double mu = state_->mu, sqrt_mu = std::sqrt(mu);
+    const ObjectiveType type = term_.objective().type;
     for (int i = 0; i < m; ++i) {
       double w = 1;
-      switch (o_.type) {
-        case ObjectiveType::kCost:
-          residuals[i] = rows_[i];
-          break;
-        case ObjectiveType::kEq:
-          residuals[i] = sqrt_mu * (rows_[i] + multipliers_[i] / mu);
-          w = sqrt_mu;
-          break;
-        case ObjectiveType::kIneq: {
-          const double shifted = rows_[i] + multipliers_[i] / mu;
-          residuals[i] = shifted > 0 ? sqrt_mu * shifted : 0.0;
-          w = shifted > 0 ? sqrt_mu : 0.0;
-          break;
-        }
+      if (type == ObjectiveType::kCost) {
+        residuals[i] = rows_[i];
+        continue;
       }
-      weight_[i] = w;
-    }
-    if (jacobians) {
-      for (std::size_t b = 0; b < jac_.size(); ++b) {
-        if (jacobians[b] == nullptr) continue;
-        Eigen::Map<RowMatrix> out(jacobians[b], m, problem_.dofs());
-        out.noalias() = weight_.asDiagonal() * jac_[b];
+      const double shifted = rows_[i] + multipliers_[i] / mu;
+      if (type == ObjectiveType::kEq || shifted > 0) {
+        residuals[i] = sqrt_mu * shifted;
+        w = sqrt_mu;
+      } else {
+        residuals[i] = 0;
+        w = 0;
+      }
+      if (jacobians) {
+        for (std::size_t b = 0; b < term_.steps().size(); ++b) {
+          if (jacobians[b] == nullptr) continue;
+          double* row = jacobians[b] + static_cast<std::ptrdiff_t>(i) * parameter_block_sizes()[b];
+          for (int c = 0; c < parameter_block_sizes()[b]; ++c) row[c] *= w;
+        }
       }
     }
     return true;
   }
 
-  const Objective& objective() const { return o_; }
-
  private:
-  const Objective& o_;
-  int step_;
-  const TrajectoryProblem& problem_;
+  TermEvaluator term_;
   SolveState* state_;
   double* multipliers_;
-  bool variable_[3] = {false, false, false};
-  // Scratch space (see Rows).
-  mutable std::vector<double> feature_jac_[3];
-  mutable Eigen::VectorXd value_, rows_, weight_;
-  mutable std::vector<RowMatrix> jac_;
+  mutable Eigen::VectorXd rows_;
 };
 
 class Aula final : public TrajectorySolver {
@@ -207,16 +137,17 @@ class Aula final : public TrajectorySolver {
     std::vector<const ObjectiveBlock*> constrained;
     std::vector<double*> constrained_multipliers;
     std::size_t used = 0;
-    for (const Objective& o : problem.objectives()) {
+    for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
+      const Objective& o = problem.objectives()[oi];
       for (int t = o.first_step; t <= o.last_step; ++t) {
         double* mult = nullptr;
         if (o.type != ObjectiveType::kCost) {
           mult = multipliers.data() + used;
           used += static_cast<std::size_t>(o.rows());
         }
-        auto* block = new ObjectiveBlock(o, t, problem, &state, mult);
+        auto* block = new ObjectiveBlock(problem, static_cast<int>(oi), t, &state, mult);
         std::vector<double*> params;
-        for (int s : block->Steps()) params.push_back(x.row(s));
+        for (int s : block->term().steps()) params.push_back(x.row(s));
         if (params.empty()) {
           delete block;  // depends on the fixed prefix only
           continue;
@@ -268,15 +199,15 @@ class Aula final : public TrajectorySolver {
       for (std::size_t b = 0; b < constrained.size(); ++b) {
         const ObjectiveBlock& block = *constrained[b];
         std::vector<const double*> params;
-        for (int s : block.Steps()) params.push_back(x.row(s));
-        if (!block.Rows(params.data(), false)) {
+        for (int s : block.term().steps()) params.push_back(x.row(s));
+        if (!block.Rows(params.data())) {
           Finish(problem, x, SolveStatus::kNumericalFailure, "a constraint is not finite at the solution", iterations, result);
           return;
         }
         double* mult = constrained_multipliers[b];
         const Eigen::VectorXd& rows = block.rows();
         for (int i = 0; i < rows.size(); ++i) {
-          if (block.objective().type == ObjectiveType::kEq) {
+          if (block.term().objective().type == ObjectiveType::kEq) {
             violation = std::max(violation, std::abs(rows[i]));
             mult[i] += state.mu * rows[i];
           } else {

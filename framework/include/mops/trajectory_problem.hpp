@@ -134,4 +134,31 @@ class TrajectoryProblem {
   Trajectory guess_;
 };
 
+/// One objective at one step, as solvers see it: the rows scale * P * (f - target) and their
+/// Jacobians with respect to the variable configurations the rows depend on (the fixed prefix is
+/// not a variable). Holds scratch space, so one evaluator serves one thread at a time.
+class TermEvaluator {
+ public:
+  TermEvaluator(const TrajectoryProblem& problem, int objective, int step);
+
+  const Objective& objective() const { return *objective_; }
+  int step() const { return step_; }
+  int rows() const { return objective_->rows(); }
+  /// The variable steps the rows depend on, ascending (empty: only the prefix).
+  const std::vector<int>& steps() const { return steps_; }
+
+  /// q[i] is the configuration of steps()[i]. rows gets rows() values; jacobians[i] (null, or null
+  /// entries, when not wanted) gets rows() x n, row-major. Returns false when anything is not finite.
+  bool Evaluate(const double* const* q, double* rows, double* const* jacobians) const;
+
+ private:
+  const TrajectoryProblem* problem_;
+  const Objective* objective_;
+  int step_;
+  std::vector<int> steps_;
+  bool variable_[3] = {false, false, false};
+  mutable std::vector<double> feature_jac_[3];
+  mutable Eigen::VectorXd value_;
+};
+
 }  // namespace mops
