@@ -4,3 +4,5 @@ mops_add_plugin(mops_optimizer_hill_climbing SOURCES hill_climbing/hill_climbing
 mops_add_plugin(mops_optimizer_random_search SOURCES random_search/random_search.cpp)
 find_package(Ceres REQUIRED)
 mops_add_plugin(mops_solver_aula SOURCES aula/aula.cpp LIBRARIES Ceres::ceres)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+mops_add_plugin(mops_solver_ipopt SOURCES ipopt/ipopt.cpp LIBRARIES PkgConfig::IPOPT)

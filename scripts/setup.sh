@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev                           # linear algebra (CMA-ES, kinematics)
   libtinyxml2-dev                         # URDF
   libceres-dev                            # the aula trajectory solver
+  coinor-libipopt-dev                     # the ipopt trajectory solver (a peer for aula)
   pybind11-dev python3-dev python3-numpy  # the program sandbox embeds Debian's CPython (/usr/bin/python3)
   libseccomp-dev                          # ... and locks it down with seccomp
   libcurl4-openssl-dev                    # the openai LLM backend

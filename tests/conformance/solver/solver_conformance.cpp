@@ -160,3 +160,29 @@ INSTANTIATE_TEST_SUITE_P(Builtin, SolverConformance,
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+// Every solver agrees with aula (the reference plugin) on the shared problems.
+TEST(SolverAgreement, AllSolversReachTheSameCostAndEndPoint) {
+  const std::vector<std::string> names = testing::BuiltinRegistry().Names(PluginKind::kSolver);
+  const TrajectoryProblem p = Reach({0.1, 0.35, 1.0});
+  PluginPtr<TrajectorySolver> reference = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", nullptr, OptionsContext{});
+  const SolveResult expected = reference->Solve(p);
+  ASSERT_EQ(expected.status, SolveStatus::kConverged);
+  const int tcp = p.robot().LinkIndex("panda_tcp");
+  for (const std::string& name : names) {
+    const SolveResult r = testing::BuiltinRegistry().Create<TrajectorySolver>(name, nullptr, OptionsContext{})->Solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kConverged) << name << ": " << r.message;
+    EXPECT_NEAR(r.cost, expected.cost, 0.05 * expected.cost) << name;
+    for (int t = 0; t < p.steps(); ++t) {
+      const Eigen::Vector3d a = p.robot().LinkPose(r.trajectory.row(t), tcp).p;
+      const Eigen::Vector3d b = p.robot().LinkPose(expected.trajectory.row(t), tcp).p;
+      EXPECT_LT((a - b).norm(), 0.01) << name << " step " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mops
