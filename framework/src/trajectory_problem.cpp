@@ -207,6 +207,12 @@ class JointFeature final : public Feature {
   }
   int dimension() const override { return kind_ == Kind::kLimits ? 2 * n_ : n_; }
   int order() const override { return kind_ == Kind::kVelocity ? 1 : kind_ == Kind::kAcceleration ? 2 : 0; }
+  bool JointBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override {
+    if (kind_ != Kind::kLimits) return false;
+    *lower = lower_;
+    *upper = upper_;
+    return true;
+  }
   void Evaluate(const double* const* q, double dt, double* value, double* const* jacobian) const override {
     const int d = dimension();
     auto jac = [&](int k) -> double* { return jacobian && jacobian[k] ? jacobian[k] : nullptr; };

@@ -9,6 +9,7 @@
 // residuals read the multipliers from the solve's own state, so Solve is thread-safe.
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -30,6 +31,7 @@ struct AulaOptions {
   std::string linear_solver = "sparse_normal_cholesky";
   std::string sparse_library = "eigen_sparse";
   bool warm_start = false;
+  bool limits_as_bounds = true;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
     d.Add("tolerance", &AulaOptions::tolerance, "Largest equality |h| and inequality g allowed at convergence.")
@@ -44,6 +46,8 @@ struct AulaOptions {
         .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
     d.Add("sparse_library", &AulaOptions::sparse_library, "Sparse Cholesky of sparse_normal_cholesky.")
         .OneOf({"eigen_sparse", "suite_sparse"});
+    d.Add("limits_as_bounds", &AulaOptions::limits_as_bounds,
+          "Treat joint-limit inequalities as bounds of the variables instead of constraint rows.");
     d.Add("warm_start", &AulaOptions::warm_start,
           "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype found "
           "warm starts inside CMA-ES change which optimum it reaches).");
@@ -139,6 +143,21 @@ class Aula final : public TrajectorySolver {
     std::size_t used = 0;
     for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
       const Objective& o = problem.objectives()[oi];
+      Eigen::VectorXd lower, upper;
+      if (options_.limits_as_bounds && o.type == ObjectiveType::kIneq && o.scale > 0 && o.target.size() == 0 &&
+          o.projection.size() == 0 && o.feature->JointBounds(&lower, &upper)) {
+        // Joint limits become bounds of the variables (Ceres projects its steps onto them): exact, and
+        // no rows in the linear systems.
+        for (int t = o.first_step; t <= o.last_step; ++t) {
+          for (int i = 0; i < problem.dofs(); ++i) {
+            double& v = x.row(t)[i];
+            v = std::clamp(v, lower[i], upper[i]);
+            ceres_problem.SetParameterLowerBound(x.row(t), i, lower[i]);
+            ceres_problem.SetParameterUpperBound(x.row(t), i, upper[i]);
+          }
+        }
+        continue;
+      }
       for (int t = o.first_step; t <= o.last_step; ++t) {
         double* mult = nullptr;
         if (o.type != ObjectiveType::kCost) {

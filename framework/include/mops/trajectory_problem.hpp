@@ -27,6 +27,12 @@ class Feature {
   /// q[k] is q_{t-order+k}. `value` gets dimension() numbers. jacobian[k] (null, or null entries, when
   /// not wanted) gets d value / d q[k], dimension() x n, row-major.
   virtual void Evaluate(const double* const* q, double dt, double* value, double* const* jacobian) const = 0;
+  /// A feature that is nothing but joint limits says so (a solver may then use variable bounds).
+  virtual bool JointBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {
+    (void)lower;
+    (void)upper;
+    return false;
+  }
 };
 
 /// Features over the robot. Positions are in the world frame (the robot's base pose applied).
