@@ -162,6 +162,20 @@ int RunSolverBench(const GlobalFlags& flags, const SolverBench& b) {
   return last.status == SolveStatus::kConverged ? 0 : 1;
 }
 
+// Runs a bench with the flags' log level; bad options and failures become exit code 2.
+template <class F>
+int Guarded(const GlobalFlags& flags, F&& body) {
+  SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    std::cerr << "error: invalid option\n" << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
@@ -188,30 +202,8 @@ void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   sol->add_option("--steps", sb->steps, "Time steps (0: the problem's default)")->capture_default_str();
   sol->add_option("--repeats", sb->repeats, "Solves; the median time is reported")->capture_default_str()->check(CLI::PositiveNumber);
   sol->add_option("--set", sb->sets, "Solver option key=value (repeatable)");
-  sol->callback([&flags, sb, exit_code] {
-    SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
-    try {
-      *exit_code = RunSolverBench(flags, *sb);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: invalid option\n" << e.what() << "\n";
-      *exit_code = 2;
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      *exit_code = 2;
-    }
-  });
-  opt->callback([&flags, b, exit_code] {
-    SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
-    try {
-      *exit_code = RunOptimizerBench(flags, *b);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: invalid option\n" << e.what() << "\n";
-      *exit_code = 2;
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      *exit_code = 2;
-    }
-  });
+  sol->callback([&flags, sb, exit_code] { *exit_code = Guarded(flags, [&] { return RunSolverBench(flags, *sb); }); });
+  opt->callback([&flags, b, exit_code] { *exit_code = Guarded(flags, [&] { return RunOptimizerBench(flags, *b); }); });
 }
 
 }  // namespace mops::cli

@@ -111,15 +111,9 @@ class TrajectoryNlp final : public Ipopt::TNLP {
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
     std::fill(grad, grad + n, 0.0);
     Eigen::VectorXd r;
+    std::vector<RowMatrix> J;
     for (const TermEvaluator& c : costs_) {
-      r.resize(c.rows());
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(c.steps().size());
-      std::vector<double*> jp;
-      for (auto& j : J) {
-        j.resize(c.rows(), n_);
-        jp.push_back(j.data());
-      }
-      if (!c.Evaluate(Configs(c, x).data(), r.data(), jp.data())) return false;
+      if (!EvaluateWithJacobians(c, x, &r, &J)) return false;
       for (std::size_t b = 0; b < J.size(); ++b) {
         Eigen::Map<Eigen::VectorXd>(grad + c.steps()[b] * n_, n_) += 2.0 * J[b].transpose() * r;
       }
@@ -153,15 +147,9 @@ class TrajectoryNlp final : public Ipopt::TNLP {
       return true;
     }
     Eigen::VectorXd r;
+    std::vector<RowMatrix> J;
     for (const TermEvaluator& c : constraints_) {
-      r.resize(c.rows());
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(c.steps().size());
-      std::vector<double*> jp;
-      for (auto& j : J) {
-        j.resize(c.rows(), n_);
-        jp.push_back(j.data());
-      }
-      if (!c.Evaluate(Configs(c, x).data(), r.data(), jp.data())) return false;
+      if (!EvaluateWithJacobians(c, x, &r, &J)) return false;
       for (int i = 0; i < c.rows(); ++i) {
         for (std::size_t b = 0; b < J.size(); ++b) {
           for (int j = 0; j < n_; ++j) values[k++] = J[b](i, j);
@@ -263,6 +251,20 @@ class TrajectoryNlp final : public Ipopt::TNLP {
   }
 
  private:
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  // A term's rows and its Jacobian blocks (one rows x n block per step it depends on) at x.
+  bool EvaluateWithJacobians(const TermEvaluator& c, const Number* x, Eigen::VectorXd* r, std::vector<RowMatrix>* J) const {
+    r->resize(c.rows());
+    J->resize(c.steps().size());
+    std::vector<double*> jp;
+    for (RowMatrix& j : *J) {
+      j.resize(c.rows(), n_);
+      jp.push_back(j.data());
+    }
+    return c.Evaluate(Configs(c, x).data(), r->data(), jp.data());
+  }
+
   std::vector<const double*> Configs(const TermEvaluator& c, const Number* x) const {
     std::vector<const double*> q;
     for (int s : c.steps()) q.push_back(x + s * n_);
