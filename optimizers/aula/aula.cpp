@@ -188,7 +188,7 @@ class Aula final : public TrajectorySolver {
     so.sparse_linear_algebra_library_type =
         options_.sparse_library == "suite_sparse" ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
     so.max_num_iterations = options_.max_inner;
-    so.function_tolerance = 1e-10;
+    so.function_tolerance = 1e-4;
     so.gradient_tolerance = 1e-12;
     so.parameter_tolerance = 1e-10;
     so.num_threads = 1;
