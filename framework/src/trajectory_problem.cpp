@@ -360,6 +360,15 @@ TrajectoryProblem& TrajectoryProblem::AddIneq(std::string name, std::shared_ptr<
   return Add(Objective{std::move(name), std::move(f), ObjectiveType::kIneq, first, last, scale, std::move(target), {}});
 }
 
+TrajectoryProblem TrajectoryProblem::Ik(std::shared_ptr<const RobotModel> robot, Pose base, Eigen::VectorXd seed,
+                                         double homing_weight) {
+  const Eigen::VectorXd lower = robot->LowerLimits(), upper = robot->UpperLimits();
+  TrajectoryProblem p(robot, base, seed, 1, 1.0);
+  p.AddCost("homing", features::JointPosition(p.dofs()), 0, 0, homing_weight, seed);
+  p.AddIneq("limits", features::JointLimits(lower, upper), 0, 0);
+  return p;
+}
+
 int TrajectoryProblem::StepOfPhase(double phase, int steps_per_phase) {
   return static_cast<int>(std::lround(phase * steps_per_phase)) - 1;
 }

@@ -118,6 +118,12 @@ class TrajectoryProblem {
   TrajectoryProblem& AddIneq(std::string name, std::shared_ptr<const Feature> f, int first, int last, double scale = 1,
                              Eigen::VectorXd target = {});
 
+  /// An inverse-kinematics problem: one step, starting from (and pulled towards, with
+  /// `homing_weight`) `seed`, within the joint limits. Add equalities for the pose wanted and solve it
+  /// with any TrajectorySolver; the solution is row 0 of the trajectory.
+  static TrajectoryProblem Ik(std::shared_ptr<const RobotModel> robot, Pose base, Eigen::VectorXd seed,
+                              double homing_weight = 0.1);
+
   /// The step of phase time `phase` (KOMO's phases of steps_per_phase steps): round(phase * spp) - 1.
   static int StepOfPhase(double phase, int steps_per_phase);
 

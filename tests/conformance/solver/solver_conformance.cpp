@@ -186,3 +186,29 @@ TEST(SolverAgreement, AllSolversReachTheSameCostAndEndPoint) {
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+class SolverIk : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SolverIk, SolvesAnIkProblem) {
+  auto robot = Panda();
+  TrajectoryProblem p = TrajectoryProblem::Ik(robot, Base(), Home());
+  const int tcp = robot->LinkIndex("panda_tcp");
+  const Eigen::Vector3d target(0.2, 0.4, 0.9);
+  p.AddEq("reach", features::Position(robot, Base(), tcp, Eigen::Vector3d::Zero()), 0, 0, 1, target);
+  p.AddEq("down", features::AxisAlignment(robot, Base(), tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()), 0, 0,
+          1, Eigen::VectorXd::Ones(1));
+  const SolveResult r = testing::BuiltinRegistry().Create<TrajectorySolver>(GetParam(), nullptr, OptionsContext{})->Solve(p);
+  ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
+  const Pose pose = Base() * robot->LinkPose(r.trajectory.row(0), tcp);
+  EXPECT_LT((pose.p - target).norm(), 1e-3);
+  EXPECT_LT((pose.R.col(2) + Eigen::Vector3d::UnitZ()).norm(), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtin, SolverIk, ::testing::ValuesIn(testing::BuiltinRegistry().Names(PluginKind::kSolver)),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+}  // namespace
+}  // namespace mops
