@@ -49,6 +49,7 @@ include(MopsPlugin)
 add_subdirectory(framework)
 add_subdirectory(optimizers)
 add_subdirectory(llm)
+add_subdirectory(environments)
 
 if(MOPS_BUILD_TESTS)
   enable_testing()

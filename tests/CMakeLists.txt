@@ -60,7 +60,10 @@ mops_test_executable(mops_unit_tests
   unit/llm_test.cpp
   unit/prompt_test.cpp
   unit/robot_model_test.cpp
-  unit/trajectory_problem_test.cpp)
+  unit/trajectory_problem_test.cpp
+  unit/draw_cost_test.cpp)
+
+target_link_libraries(mops_unit_tests PRIVATE mops_draw_geometry)
 
 mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp
