@@ -153,9 +153,19 @@ class BodyDistanceFeature final : public RobotFeature {
     const Pose link = base_ * robot_->LinkPose(q[0], link_);
     const Eigen::Vector3d wa = link * a_, wb = link * b_;
     auto dist = [&](double t) { return PointBodySignedDistance(body_, wa + t * (wb - wa), nullptr); };
-    // The distance to a convex body is convex along the segment: golden-section search.
+    // The distance to a convex body is convex along the segment. When its slope at an end points
+    // away from the segment, that end is the closest point (the common case: a palm above a table);
+    // otherwise a golden-section search finds the interior minimum.
     double lo = 0, hi = 1;
-    if ((wb - wa).squaredNorm() > 1e-16) {
+    const Eigen::Vector3d along = wb - wa;
+    Eigen::Vector3d g0, g1;
+    PointBodySignedDistance(body_, wa, &g0);
+    PointBodySignedDistance(body_, wb, &g1);
+    if (g0.dot(along) >= 0) {
+      hi = 0;
+    } else if (g1.dot(along) <= 0) {
+      lo = 1;
+    } else if (along.squaredNorm() > 1e-16) {
       const double g = 0.5 * (std::sqrt(5.0) - 1);
       double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
       double f1 = dist(x1), f2 = dist(x2);

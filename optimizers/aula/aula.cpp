@@ -29,7 +29,7 @@ struct AulaOptions {
   double mu_max = 1e9;
   double time_limit_s = 10;
   std::string linear_solver = "sparse_normal_cholesky";
-  std::string sparse_library = "eigen_sparse";
+  std::string sparse_library = "suite_sparse";
   bool warm_start = false;
   bool limits_as_bounds = true;
 
@@ -45,7 +45,7 @@ struct AulaOptions {
     d.Add("linear_solver", &AulaOptions::linear_solver, "Ceres linear solver of the inner problems.")
         .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
     d.Add("sparse_library", &AulaOptions::sparse_library, "Sparse Cholesky of sparse_normal_cholesky.")
-        .OneOf({"eigen_sparse", "suite_sparse"});
+        .OneOf({"suite_sparse", "eigen_sparse"});
     d.Add("limits_as_bounds", &AulaOptions::limits_as_bounds,
           "Treat joint-limit inequalities as bounds of the variables instead of constraint rows.");
     d.Add("warm_start", &AulaOptions::warm_start,
