@@ -1,0 +1,4 @@
+description: Augmented Lagrangian over Ceres (the paper's level-3 solver)
+plugin: aula
+options:
+  tolerance: 1.0e-4
