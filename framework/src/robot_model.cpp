@@ -136,6 +136,7 @@ RobotModel RobotModel::FromUrdf(std::string_view xml, const std::string& source)
       joint.axis = Vec3(source, j->FirstChildElement("axis"), "xyz", Eigen::Vector3d::UnitX());
       if (joint.axis.norm() < 1e-9) Fail(source, j, "joint '" + joint.name + "' has a zero axis");
       joint.axis.normalize();
+      joint.axis_is_z = (joint.axis - Eigen::Vector3d::UnitZ()).norm() < 1e-12;
       const tinyxml2::XMLElement* limit = j->FirstChildElement("limit");
       if (type == "continuous") {
         joint.lower = -INFINITY;
@@ -249,19 +250,10 @@ void RobotModel::LinkPoses(const double* q, std::vector<Pose>* poses) const {
   for (std::size_t l = 0; l < links_.size(); ++l) (*poses)[l] = LinkPose(q, static_cast<int>(l));
 }
 
-void RobotModel::PointJacobian(const double* q, int link, const Eigen::Vector3d& point, Eigen::Vector3d* position,
-                               Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian,
-                               Eigen::Matrix<double, 3, Eigen::Dynamic>* angular) const {
-  // Walk the chain once, keeping each movable joint's world axis and origin.
+void RobotModel::Chain(const double* q, int link, LinkChain* chain) const {
   Pose pose;
-  struct Axis {
-    int dof;
-    double scale;
-    bool revolute;
-    Eigen::Vector3d axis, origin;
-  };
-  Axis axes[64];
-  int count = 0;
+  chain->count = 0;
+  chain->dofs = dofs();
   for (int j : chains_[link]) {
     const RobotJoint& joint = joints_[j];
     const Pose before = pose * joint.origin;
@@ -272,23 +264,38 @@ void RobotModel::PointJacobian(const double* q, int link, const Eigen::Vector3d&
       dof = joints_[joint.mimic].dof;
       scale = joint.mimic_multiplier;
     }
-    if (dof >= 0 && count < 64) axes[count++] = Axis{dof, scale, joint.type == RobotJoint::Type::kRevolute, before.R * joint.axis, before.p};
+    if (dof >= 0 && chain->count < 32) {
+      chain->axes[chain->count++] =
+          LinkChain::Axis{dof, scale, joint.type == RobotJoint::Type::kRevolute, before.R * joint.axis, before.p};
+    }
   }
-  const Eigen::Vector3d p = pose * point;
+  chain->pose = pose;
+}
+
+void LinkChain::PointJacobian(const Eigen::Vector3d& world, Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const {
+  J->setZero(3, dofs);
+  for (int k = 0; k < count; ++k) {
+    const Axis& a = axes[k];
+    J->col(a.dof) += a.scale * (a.revolute ? Eigen::Vector3d(a.axis.cross(world - a.origin)) : a.axis);
+  }
+}
+
+void LinkChain::AngularJacobian(Eigen::Matrix<double, 3, Eigen::Dynamic>* Jw) const {
+  Jw->setZero(3, dofs);
+  for (int k = 0; k < count; ++k) {
+    if (axes[k].revolute) Jw->col(axes[k].dof) += axes[k].scale * axes[k].axis;
+  }
+}
+
+void RobotModel::PointJacobian(const double* q, int link, const Eigen::Vector3d& point, Eigen::Vector3d* position,
+                               Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian,
+                               Eigen::Matrix<double, 3, Eigen::Dynamic>* angular) const {
+  LinkChain chain;
+  Chain(q, link, &chain);
+  const Eigen::Vector3d p = chain.pose * point;
   if (position) *position = p;
-  if (jacobian) {
-    jacobian->setZero(3, dofs());
-    for (int k = 0; k < count; ++k) {
-      const Axis& a = axes[k];
-      jacobian->col(a.dof) += a.scale * (a.revolute ? Eigen::Vector3d(a.axis.cross(p - a.origin)) : a.axis);
-    }
-  }
-  if (angular) {
-    angular->setZero(3, dofs());
-    for (int k = 0; k < count; ++k) {
-      if (axes[k].revolute) angular->col(axes[k].dof) += axes[k].scale * axes[k].axis;
-    }
-  }
+  if (jacobian) chain.PointJacobian(p, jacobian);
+  if (angular) chain.AngularJacobian(angular);
 }
 
 }  // namespace mops

@@ -96,9 +96,14 @@ class AxisFeature final : public RobotFeature {
   int dimension() const override { return direction_ ? 1 : 3; }
   void Evaluate(const double* const* q, double, double* value, double* const* jacobian) const override {
     const bool want = jacobian && jacobian[0];
+    LinkChain chain;
+    robot_->Chain(q[0], link_, &chain);
     Jac Jw;
-    WorldPoint(q[0], Eigen::Vector3d::Zero(), nullptr, want ? &Jw : nullptr);
-    const Eigen::Vector3d a = base_.R * robot_->LinkPose(q[0], link_).R * axis_;
+    if (want) {
+      chain.AngularJacobian(&Jw);
+      Jw = base_.R * Jw;
+    }
+    const Eigen::Vector3d a = base_.R * chain.pose.R * axis_;
     const int n = robot_->dofs();
     if (direction_) {
       value[0] = a.dot(*direction_);
@@ -150,7 +155,9 @@ class BodyDistanceFeature final : public RobotFeature {
   std::string name() const override { return "distance(" + LinkName() + ", " + body_.name + ")"; }
   int dimension() const override { return 1; }
   void Evaluate(const double* const* q, double, double* value, double* const* jacobian) const override {
-    const Pose link = base_ * robot_->LinkPose(q[0], link_);
+    LinkChain chain;
+    robot_->Chain(q[0], link_, &chain);
+    const Pose link = base_ * chain.pose;
     const Eigen::Vector3d wa = link * a_, wb = link * b_;
     auto dist = [&](double t) { return PointBodySignedDistance(body_, wa + t * (wb - wa), nullptr); };
     // The distance to a convex body is convex along the segment. When its slope at an end points
@@ -186,13 +193,15 @@ class BodyDistanceFeature final : public RobotFeature {
       }
     }
     const double t = 0.5 * (lo + hi);
-    const Eigen::Vector3d point = a_ + t * (b_ - a_);
+    const Eigen::Vector3d robot_point = chain.pose * (a_ + t * (b_ - a_));  // robot base frame
     Eigen::Vector3d gradient;
     const bool want = jacobian && jacobian[0];
-    Jac J;
-    const Eigen::Vector3d p = WorldPoint(q[0], point, want ? &J : nullptr);
-    value[0] = PointBodySignedDistance(body_, p, &gradient) - radius_;
-    if (want) Store(gradient.transpose() * J, jacobian[0]);
+    value[0] = PointBodySignedDistance(body_, base_ * robot_point, &gradient) - radius_;
+    if (want) {
+      Jac J;
+      chain.PointJacobian(robot_point, &J);
+      Store(gradient.transpose() * (base_.R * J), jacobian[0]);
+    }
   }
 
  private:

@@ -55,6 +55,7 @@ struct RobotJoint {
   int mimic = -1;  ///< joint index this joint follows (value = multiplier * that + offset)
   double mimic_multiplier = 1, mimic_offset = 0;
   int dof = -1;             ///< index in q, or -1 (fixed, frozen or mimic)
+  bool axis_is_z = false;   ///< the axis is +z (the common case, computed faster)
   double frozen_value = 0;  ///< the value of a frozen joint
   int line = 0;             ///< line in the URDF
 };
@@ -64,6 +65,27 @@ struct RobotLink {
   int parent_joint = -1;
   std::vector<CollisionShape> collisions;
   int line = 0;
+};
+
+/// A link's pose and the world axes of the joints that move it, from one pass along its chain:
+/// Jacobians of any number of points on the link follow from it without walking the chain again.
+struct LinkChain {
+  struct Axis {
+    int dof = 0;
+    double scale = 1;
+    bool revolute = true;
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  };
+  Pose pose;
+  Axis axes[32];
+  int count = 0;
+  int dofs = 0;
+
+  /// Jacobian (3 x dofs) of the point `world` (base-frame coordinates) rigidly attached to the link.
+  void PointJacobian(const Eigen::Vector3d& world, Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const;
+  /// Angular-velocity Jacobian (3 x dofs) of the link.
+  void AngularJacobian(Eigen::Matrix<double, 3, Eigen::Dynamic>* Jw) const;
 };
 
 class RobotModel {
@@ -104,6 +126,9 @@ class RobotModel {
   /// Poses of every link.
   void LinkPoses(const double* q, std::vector<Pose>* poses) const;
 
+  /// The chain of `link` at q (its pose and moving joint axes), for several Jacobians at once.
+  void Chain(const double* q, int link, LinkChain* chain) const;
+
   /// Position (base frame) of `point` fixed to `link`, and its Jacobian: 3 x dofs, column-major
   /// (`jacobian` may be null). `angular` (3 x dofs, may be null) gets the link's angular-velocity
   /// Jacobian.
@@ -135,6 +160,13 @@ class RobotModel {
     }
     using std::cos;
     using std::sin;
+    if (j.axis_is_z) {  // R * Rz(v): two columns mix, the third stays
+      const T c = cos(v), s = sin(v);
+      const Eigen::Matrix<T, 3, 1> c0 = t.R.col(0), c1 = t.R.col(1);
+      t.R.col(0) = c * c0 + s * c1;
+      t.R.col(1) = c * c1 - s * c0;
+      return t;
+    }
     Eigen::Matrix<T, 3, 3> K;
     K << T(0), -a.z(), a.y(), a.z(), T(0), -a.x(), -a.y(), a.x(), T(0);
     const Eigen::Matrix<T, 3, 3> rot = Eigen::Matrix<T, 3, 3>::Identity() + sin(v) * K + (T(1) - cos(v)) * (K * K);
