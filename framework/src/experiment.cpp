@@ -490,12 +490,8 @@ Sweep LoadSweep(const fs::path& file) {
   const ConfigNode root = LoadYamlFile(file);
   if (!root.IsMap()) throw ConfigError(SourceLocation{file.string(), 1, 1}, "a sweep file must be a map");
   std::vector<Diagnostic> problems;
-  SweepSpec spec;
-  try {
-    spec = ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes"});
-  } catch (const ConfigError& e) {
-    throw;
-  }
+  const SweepSpec spec =
+      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes"});
   Sweep sweep;
   sweep.file = file;
   sweep.name = spec.name.empty() ? file.stem().string() : spec.name;

@@ -26,7 +26,7 @@ class Task : public PluginObject {
   virtual std::string Goal() const = 0;
   /// Costs at or below this count as success.
   virtual double SuccessTarget() const = 0;
-  /// The base checks the total is the sum of the terms (when terms are given) and not NaN.
+  /// The base throws Error for a NaN total (the evaluation engine records it as a failed evaluation).
   CostReport Cost(const Rollout& rollout) const;
 
  protected:
