@@ -5,3 +5,8 @@ target_link_libraries(mops_bench_program_call PRIVATE mops::framework benchmark:
 target_compile_definitions(mops_bench_program_call PRIVATE MOPS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_dependencies(mops_bench_program_call mops-program-worker)
 set_target_properties(mops_bench_program_call PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")
+
+add_executable(mops_bench_draw_plan draw_plan.cpp)
+target_link_libraries(mops_bench_draw_plan PRIVATE mops::framework mops_draw_geometry)
+add_dependencies(mops_bench_draw_plan mops_solver_aula)
+set_target_properties(mops_bench_draw_plan PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")

@@ -61,7 +61,8 @@ mops_test_executable(mops_unit_tests
   unit/prompt_test.cpp
   unit/robot_model_test.cpp
   unit/trajectory_problem_test.cpp
-  unit/draw_cost_test.cpp)
+  unit/draw_cost_test.cpp
+  unit/draw_skill_test.cpp)
 
 target_link_libraries(mops_unit_tests PRIVATE mops_draw_geometry)
 

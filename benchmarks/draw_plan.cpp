@@ -1,0 +1,58 @@
+// Drawing a plan: one trajectory problem for the whole plan (a travel and a stroke phase per line)
+// against one problem per line, each starting where the previous one ended (issue 6 asks which is
+// better). The plan is the recorded star program's initial guess: 10 lines.
+//
+//   build/benchmarks/mops_bench_draw_plan [repeats]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include "draw_skill.hpp"
+#include "mops/benchmark_problems.hpp"
+#include "mops/registry.hpp"
+#include "mops/trajectory_solver.hpp"
+
+using namespace mops;
+using namespace mops::draw;
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 5;
+  const PluginRegistry registry = PluginRegistry::Scan(PluginRegistry::DefaultSearchPath());
+  PluginPtr<TrajectorySolver> aula = registry.Create<TrajectorySolver>("aula", nullptr, OptionsContext{});
+  const auto robot = LoadPanda();
+  const Board board;
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 5; ++i) {
+    const double outer = i * 2 * std::numbers::pi / 5 - std::numbers::pi / 2;
+    points.emplace_back(0.32 + 0.2 * std::cos(outer), 0.24 + 0.2 * std::sin(outer));
+    points.emplace_back(0.32 + 0.1 * std::cos(outer + std::numbers::pi / 5), 0.24 + 0.1 * std::sin(outer + std::numbers::pi / 5));
+  }
+  std::vector<DrawLine> lines;
+  for (int i = 0; i < 10; ++i) lines.push_back({points[i].x(), points[i].y(), points[(i + 1) % 10].x(), points[(i + 1) % 10].y()});
+  for (int steps : {8, 12, 16}) {
+    DrawSkillOptions options;
+    options.travel_steps = options.stroke_steps = steps;
+    double whole_ms = 0, chained_ms = 0;
+    std::string whole_status, chained_status = "converged";
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      const SolveResult whole = aula->Solve(CompileDrawPlan(lines, robot, PandaBase(), PandaHome(), board, options));
+      whole_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      whole_status = std::string(ToString(whole.status));
+      t0 = std::chrono::steady_clock::now();
+      Eigen::VectorXd q = PandaHome();
+      for (const DrawLine& l : lines) {
+        const SolveResult one = aula->Solve(CompileDrawPlan({l}, robot, PandaBase(), q, board, options));
+        if (one.status != SolveStatus::kConverged) chained_status = std::string(ToString(one.status));
+        q = Eigen::Map<const Eigen::VectorXd>(one.trajectory.row(one.trajectory.steps - 1), q.size());
+      }
+      chained_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    std::printf("steps per phase %2d: one problem (T = %3d) %8.1f ms (%s) | 10 chained problems (T = %2d) %8.1f ms (%s)\n",
+                steps, 20 * steps, whole_ms / repeats, whole_status.c_str(), 2 * steps, chained_ms / repeats,
+                chained_status.c_str());
+  }
+  return 0;
+}
