@@ -50,6 +50,7 @@ add_subdirectory(framework)
 add_subdirectory(optimizers)
 add_subdirectory(llm)
 add_subdirectory(environments)
+add_subdirectory(plugins)
 
 if(MOPS_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ add_library(mops_framework SHARED
   src/log.cpp
   src/optimizer.cpp
   src/options.cpp
+  src/plan_evaluation.cpp
   src/program.cpp
   src/prompt.cpp
   src/plugin.cpp

@@ -87,10 +87,17 @@ Eigen::Vector2d Board::BoardCoordinates(const Eigen::Vector3d& world) const {
   return {local.x() + width / 2, local.y() + height / 2};
 }
 
-Eigen::Vector2d Camera::Project(const Eigen::Vector3d& world) const {
-  const Eigen::Vector3d p = R.transpose() * (world - position);
-  if (p.z() <= 1e-6) return {std::nan(""), std::nan("")};
-  return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
+CameraModel TopCamera() {
+  CameraModel c;
+  c.name = "top";
+  c.pose.p = {0.0, 0.45, 1.5};
+  c.pose.R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  c.fx = c.fy = 322.2;
+  c.cx = 320;
+  c.cy = 180;
+  c.width = 640;
+  c.height = 360;
+  return c;
 }
 
 CostReport StarCost(const std::vector<Stroke>& strokes) {

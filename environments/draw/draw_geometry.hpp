@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mops/robot_model.hpp"
+#include "mops/scene.hpp"
 #include "mops/task.hpp"
 
 namespace mops::draw {
@@ -31,17 +32,9 @@ struct Board {
   Eigen::Vector3d Normal() const { return pose.R.col(2); }
 };
 
-/// The top camera: at (0, 0.45, 1.5), rotated 180° about x (looking straight down), OpenCV
-/// convention, 640 x 360, fx = fy = 322.2, cx = 320, cy = 180.
-struct Camera {
-  Eigen::Vector3d position{0.0, 0.45, 1.5};
-  Eigen::Matrix3d R = (Eigen::Matrix3d() << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();
-  double fx = 322.2, fy = 322.2, cx = 320.0, cy = 180.0;
-  int width = 640, height = 360;
-
-  /// Pixel (u, v) of a world point; NaN when it is not in front of the camera.
-  Eigen::Vector2d Project(const Eigen::Vector3d& world) const;
-};
+/// The reference's top camera: at (0, 0.45, 1.5), rotated 180° about x (looking straight down),
+/// 640 x 360, fx = fy = 322.2, cx = 320, cy = 180.
+CameraModel TopCamera();
 
 /// A stroke as the camera sees it: where it starts and where it goes, in pixels.
 struct Stroke {

@@ -32,12 +32,12 @@ TrajectoryProblem CompileDrawPlan(const std::vector<DrawLine>& lines, std::share
     const int clear_last = travel_first + std::max(0, static_cast<int>(o.clear_fraction * o.travel_steps) - 1);
     // Clear of the board: -(height - clearance) <= 0.
     p.AddIneq("clear", height, travel_first, clear_last, -1.0, Eigen::VectorXd::Constant(1, o.clearance));
-    p.AddEq("touch_down", tip, stroke_first - 1, stroke_first - 1, 1.0, a);
-    p.AddEq("on_board", height, stroke_first, stroke_last);
+    p.AddEq("touch_down", tip, stroke_first - 1, stroke_first - 1, o.precision, a);
+    p.AddEq("on_board", height, stroke_first, stroke_last, o.precision);
     const Eigen::Vector3d delta = (b - a).norm() > 1e-9 ? Eigen::Vector3d((b - a).normalized()) : Eigen::Vector3d::UnitX();
-    p.Add(Objective{"on_line", tip, ObjectiveType::kEq, stroke_first, stroke_last, 1.0, a,
+    p.Add(Objective{"on_line", tip, ObjectiveType::kEq, stroke_first, stroke_last, o.precision, a,
                     Eigen::Matrix3d::Identity() - delta * delta.transpose()});
-    p.AddEq("line_end", tip, stroke_last, stroke_last, 1.0, b);
+    p.AddEq("line_end", tip, stroke_last, stroke_last, o.precision, b);
   }
   return p;
 }

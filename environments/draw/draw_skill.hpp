@@ -23,6 +23,7 @@ struct DrawSkillOptions {
   double clear_fraction = 0.7;   ///< …for this share of the travel phase
   double smooth_weight = 0.1;    ///< acceleration cost
   double upright_weight = 0.3;   ///< cost of the pen leaning away from the board normal
+  double precision = 10;         ///< scale of the on-board equalities: the solver's tolerance / this, in m
 };
 
 /// The objectives of drawing `lines` one after the other, from `q_start`, as one problem with a

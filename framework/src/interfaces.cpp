@@ -86,19 +86,28 @@ std::string_view ToString(SimulationStatus status) {
   return "unknown";
 }
 
-Rollout Simulator::Simulate(const Scene& scene, const Trajectory& trajectory) const {
+Rollout Simulator::Simulate(const Scene& scene, const Trajectory& trajectory, const PlanExecution& plan) const {
   if (trajectory.q.size() != static_cast<std::size_t>(trajectory.steps) * trajectory.dofs) {
     throw UsageError("Simulator::Simulate: trajectory has " + std::to_string(trajectory.q.size()) +
                      " values, expected steps × dofs = " + std::to_string(trajectory.steps * trajectory.dofs));
   }
   Rollout rollout;
   const auto start = std::chrono::steady_clock::now();
-  DoSimulate(scene, trajectory, &rollout);
+  if (plan.steps.size() != plan.actions.size() || plan.statuses.size() != plan.actions.size()) {
+    throw UsageError("Simulator::Simulate: the plan execution needs steps and a status per action");
+  }
+  DoSimulate(scene, trajectory, plan, &rollout);
   rollout.seconds = SecondsSince(start);
   if (rollout.status == SimulationStatus::kNotSet && rollout.message.empty()) {
     rollout.message = "the simulator returned without setting a status";
   }
   return rollout;
+}
+
+std::vector<std::string> Environment::SkillNames() const {
+  std::vector<std::string> names;
+  for (const SkillInfo& s : Skills()) names.push_back(s.name);
+  return names;
 }
 
 CompileResult Environment::Compile(const std::vector<Action>& actions, const Scene& scene) const {
@@ -116,10 +125,7 @@ CompileResult Environment::Compile(const std::vector<Action>& actions, const Sce
     }
   }
   DoCompile(actions, scene, &result);
-  if (result.ok && !result.problem) {
-    result.ok = false;
-    result.error = "the environment compiled the plan but produced no trajectory problem";
-  }
+  if (!result.ok && result.error.empty()) result.error = "the environment could not compile the plan";
   return result;
 }
 

@@ -36,6 +36,28 @@ void Scene::AddFrame(SceneFrame frame) {
   frames_.push_back(std::move(frame));
 }
 
+void Scene::AddCamera(CameraModel camera) {
+  for (const CameraModel& c : cameras_) {
+    if (c.name == camera.name) throw ConfigError(SourceLocation{}, "the scene has a camera '" + camera.name + "' already");
+  }
+  cameras_.push_back(std::move(camera));
+}
+
+const CameraModel& Scene::camera(std::string_view name) const {
+  std::vector<std::string> names;
+  for (const CameraModel& c : cameras_) {
+    if (c.name == name) return c;
+    names.push_back(c.name);
+  }
+  throw ConfigError(SourceLocation{}, "the scene has no camera '" + std::string(name) + "'; cameras: " + JoinNames(names));
+}
+
+Eigen::Vector2d CameraModel::Project(const Eigen::Vector3d& world) const {
+  const Eigen::Vector3d p = pose.R.transpose() * (world - pose.p);
+  if (p.z() <= 1e-6) return {std::nan(""), std::nan("")};
+  return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
+}
+
 int Scene::BodyIndex(std::string_view name) const {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (bodies_[i].name == name) return static_cast<int>(i);

@@ -343,5 +343,5 @@ class IpoptSolver final : public TrajectorySolver {
 }  // namespace
 }  // namespace mops::solvers
 
-MOPS_PLUGIN(mops::TrajectorySolver, "ipopt", "The same trajectory problems through IPOPT (Gauss-Newton or L-BFGS Hessian)",
+MOPS_PLUGIN(mops::TrajectorySolver, "ipopt", "The same trajectory problems through IPOPT (exact, Gauss-Newton or L-BFGS Hessian)",
             mops::solvers::IpoptSolver, mops::solvers::IpoptOptions)

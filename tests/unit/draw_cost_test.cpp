@@ -16,7 +16,7 @@ struct Line {
 // Strokes the camera sees of commanded board-coordinate lines (the reference's commanded mode).
 std::vector<Stroke> Commanded(const std::vector<Line>& lines) {
   const Board board;
-  const Camera camera;
+  const CameraModel camera = TopCamera();
   std::vector<Stroke> strokes;
   for (const Line& l : lines) {
     const Eigen::Vector2d a = camera.Project(board.SurfacePoint(l.x0, l.y0));
@@ -51,7 +51,7 @@ std::vector<Line> StarLines() {
 
 TEST(DrawGeometry, BoardCornersProjectWhereTheReferenceSays) {
   const Board board;
-  const Camera camera;
+  const CameraModel camera = TopCamera();
   const Eigen::Vector3d corner = board.SurfacePoint(0, 0, 0.001);
   EXPECT_NEAR(corner.x(), -0.32, 1e-4);
   EXPECT_NEAR(corner.y(), 0.2139, 1e-4);

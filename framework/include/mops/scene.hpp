@@ -27,6 +27,16 @@ struct Body {
   Eigen::Vector3d color = Eigen::Vector3d(0.7, 0.7, 0.7);  ///< RGB in [0, 1]
 };
 
+/// A pinhole camera (OpenCV convention: x right, y down, looking along +z).
+struct CameraModel {
+  std::string name;
+  Pose pose;  ///< world pose of the camera frame
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 0, height = 0;
+  /// Pixel (u, v) of a world point; NaN when the point is not in front of the camera.
+  Eigen::Vector2d Project(const Eigen::Vector3d& world) const;
+};
+
 /// A frame fixed to the world (parent ""), to a body, or to a robot link.
 struct SceneFrame {
   std::string name;
@@ -48,10 +58,14 @@ class Scene {
   /// Adds a body or a frame. Throws ConfigError for a duplicate name or an unknown parent.
   void AddBody(Body body);
   void AddFrame(SceneFrame frame);
+  void AddCamera(CameraModel camera);
 
   const std::vector<Body>& bodies() const { return bodies_; }
   std::vector<Body>& mutable_bodies() { return bodies_; }
   const std::vector<SceneFrame>& frames() const { return frames_; }
+  const std::vector<CameraModel>& cameras() const { return cameras_; }
+  /// The camera `name`; throws ConfigError listing the cameras when there is none.
+  const CameraModel& camera(std::string_view name) const;
   /// Index of a body; throws ConfigError listing the bodies when there is none.
   int BodyIndex(std::string_view name) const;
   const Body& body(std::string_view name) const { return bodies_[BodyIndex(name)]; }
@@ -67,6 +81,7 @@ class Scene {
   Eigen::VectorXd q_;
   std::vector<Body> bodies_;
   std::vector<SceneFrame> frames_;
+  std::vector<CameraModel> cameras_;
 };
 
 // --- Signed distances (positive apart, negative in contact), with gradients. ---
