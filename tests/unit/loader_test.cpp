@@ -113,7 +113,8 @@ TEST(Loader, UnknownNameListsAvailableAndSuggests) {
   EXPECT_NE(m.find("Available optimizer plugins: cmaes, fixture_good, hill_climbing, random_search."), std::string::npos)
       << m;
   EXPECT_NE(m.find("Did you mean 'fixture_good'?"), std::string::npos) << m;
-  EXPECT_NE(FindError(r, PluginKind::kEnvironment, "draw").find("Available environment plugins: (none)"), std::string::npos);
+  EXPECT_NE(FindError(PluginRegistry::Scan({Fixture("good")}), PluginKind::kSolver, "aula").find("Available solver plugins: (none)"),
+            std::string::npos);
 }
 
 TEST(Loader, BadOptionsAreConfigErrors) {
