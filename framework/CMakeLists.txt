@@ -8,6 +8,7 @@ add_library(mops_framework SHARED
   src/experiment.cpp
   src/interfaces.cpp
   src/log.cpp
+  src/meta_loop.cpp
   src/optimizer.cpp
   src/options.cpp
   src/plan_evaluation.cpp

@@ -351,6 +351,10 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
   d.Add("budget", &RunSettings::budget, "Evaluations per optimisation.").InRange(1, 1e12);
   d.Add("workers", &RunSettings::workers, "Evaluation threads (0: one per core).").InRange(0, 4096);
   d.Add("penalty", &RunSettings::penalty, "Cost given to an evaluation that fails (exception or NaN).");
+  d.Add("max_feedbacks", &RunSettings::max_feedbacks, "LLM attempts after the first (mops, proc3s).").InRange(0, 100);
+  d.Add("target", &RunSettings::target, "Success threshold of a run (null: the task's own target).");
+  d.Add("program_cpu_s", &RunSettings::program_cpu_s, "CPU-time limit of one call into the LLM's program.").Above(0);
+  d.Add("program_memory_mb", &RunSettings::program_memory_mb, "Memory limit of the LLM's program.").InRange(64, 1 << 20);
 }
 
 void ExperimentSettings::Declare(OptionsDeclaration<ExperimentSettings>& d) {
@@ -363,13 +367,16 @@ void ExperimentSettings::Declare(OptionsDeclaration<ExperimentSettings>& d) {
 }
 
 const std::vector<std::string>& Methods() {
-  static const std::vector<std::string> methods = {"bbo"};
+  static const std::vector<std::string> methods = {"mops", "proc3s", "cap", "bbo"};
   return methods;
 }
 
 std::vector<PluginKind> RequiredPlugins(std::string_view method) {
   if (method == "bbo") return {PluginKind::kOptimizer};
-  return {};
+  std::vector<PluginKind> kinds = {PluginKind::kLlm, PluginKind::kSolver, PluginKind::kSimulator,
+                                   PluginKind::kEnvironment, PluginKind::kTask};
+  if (method != "cap") kinds.push_back(PluginKind::kOptimizer);
+  return kinds;
 }
 
 const PluginSelection* Experiment::Plugin(PluginKind kind) const {

@@ -9,6 +9,7 @@
 #include "mops/error.hpp"
 #include "mops/evaluation.hpp"
 #include "mops/log.hpp"
+#include "mops/meta_loop.hpp"
 #include "mops/optimizer.hpp"
 #include "mops/run_record.hpp"
 #include "mops/test_functions.hpp"
@@ -107,6 +108,10 @@ RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& reg
   RunRecord record(dir, experiment, request.command_line);
   try {
     if (experiment.settings.method == "bbo") return RunBbo(experiment, registry, record);
+    if (experiment.settings.method == "mops" || experiment.settings.method == "proc3s" ||
+        experiment.settings.method == "cap") {
+      return RunMetaLoop(experiment, registry, record);
+    }
     throw Error("method '" + experiment.settings.method + "' cannot be run by this build");
   } catch (const std::exception& e) {
     record.Finish("failed", e.what(), "");

@@ -78,9 +78,13 @@ struct BenchmarkSettings {
 
 /// How the host runs an experiment.
 struct RunSettings {
-  std::int64_t budget = 1000;  ///< evaluations per optimisation
+  std::int64_t budget = 1000;  ///< evaluations per optimisation (per attempt)
   int workers = 0;             ///< evaluation threads; 0 = one per core
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
+  int max_feedbacks = 2;       ///< LLM attempts after the first (the paper: 2, i.e. 3 prompts)
+  std::optional<double> target;  ///< success threshold (null: the task's own)
+  double program_cpu_s = 2.0;    ///< CPU limit of one program call
+  std::int64_t program_memory_mb = 1024;
   static void Declare(OptionsDeclaration<RunSettings>& d);
 };
 

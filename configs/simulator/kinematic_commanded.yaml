@@ -1,0 +1,4 @@
+description: Kinematic playback with the reference's commanded strokes (its numbers can be reproduced)
+plugin: kinematic
+options:
+  stroke_source: commanded
