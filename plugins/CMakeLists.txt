@@ -1,2 +1,3 @@
 # Simulator plugins.
-mops_add_plugin(mops_simulator_kinematic SOURCES kinematic/kinematic.cpp)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+mops_add_plugin(mops_simulator_kinematic SOURCES kinematic/kinematic.cpp LIBRARIES PkgConfig::CAIRO)

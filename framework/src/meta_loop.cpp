@@ -52,6 +52,7 @@ struct EvaluationDetail {
 
 struct AttemptSummary {
   int number = 0;
+  std::vector<double> costs;  // per evaluation, in order
   std::string status = "not_run";  // ok, llm_error, no_code, program_error
   std::string error;
   double best_cost = INFINITY;
@@ -182,6 +183,7 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
         std::string terms, px;
         for (const auto& [name, value] : d.terms) terms += (terms.empty() ? "" : ";") + name + "=" + Num(value);
         for (double v : r.x) px += (px.empty() ? "" : ";") + Num(v);
+        attempt.costs.push_back(r.value);
         std::fprintf(csv, "%d,%lld,%.17g,%d,%s,%.3g,%.6f,%.6f,%.6f,%.6f,%s,%s,%s\n", a, static_cast<long long>(r.index),
                      r.value, r.ok ? 1 : 0, d.solve_status.c_str(), d.violation, d.program_s, d.solve_s, d.simulate_s,
                      d.cost_s, Csv(terms).c_str(), Csv(r.ok ? d.error : r.error).c_str(), Csv(px).c_str());
@@ -230,6 +232,11 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
     if (!best_plan.error) {
       attempt.best = EvaluatePlan(*environment, *solver, *simulator, *task, best_plan.actions, scene, s.run.penalty);
       attempt.has_best = true;
+    }
+    if (method != "cap" && !attempt.costs.empty() &&
+        !PlotCosts(record.directory() / ("cost_attempt_" + std::to_string(a) + ".png"),
+                   "cost over evaluations, attempt " + std::to_string(a), attempt.costs)) {
+      LogWarning("gnuplot is not available: no cost plot for attempt " + std::to_string(a));
     }
     LogInfo("attempt " + std::to_string(a) + ": best cost " + Num(attempt.best_cost) + " after " +
             std::to_string(attempt.evaluations) + " evaluations (target " + Num(target) + ")");
@@ -284,6 +291,9 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
     for (const auto& [name, value] : best->best.cost.terms) terms[name] = value;
   }
   j["strokes"] = strokes;
+  if (best && best->has_best && simulator->Render(scene, best->best.rollout, record.directory() / "camera.png")) {
+    j["image"] = "camera.png";
+  }
   j["cost_terms"] = terms;
   json per_attempt = json::array();
   for (const AttemptSummary& at : attempts) {

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -54,6 +56,33 @@ std::string ReadFile(const fs::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+bool PlotCosts(const fs::path& png, const std::string& title, const std::vector<double>& values) {
+  const fs::path data = png.parent_path() / ("." + png.stem().string() + ".dat");
+  const fs::path script = png.parent_path() / ("." + png.stem().string() + ".gp");
+  double best = INFINITY, lo = INFINITY, hi = 0;
+  std::ostringstream d;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    if (!std::isfinite(v) || v <= 0) continue;
+    best = std::min(best, v);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    d << i << " " << v << " " << best << "\n";
+  }
+  WriteFileAtomic(data, d.str());
+  std::ostringstream g;
+  g << "set terminal pngcairo size 800,480\nset output '" << png.string() << "'\n";
+  g << "set title '" << title << "'\nset xlabel 'evaluation'\nset ylabel 'cost'\nset grid\n";
+  if (hi > 0 && lo > 0 && hi / lo > 100) g << "set logscale y\n";
+  g << "plot '" << data.string() << "' using 1:2 with points pt 7 ps 0.3 title 'cost', '' using 1:3 with lines lw 2 title 'best so far'\n";
+  WriteFileAtomic(script, g.str());
+  const std::string command = "gnuplot '" + script.string() + "' 2>/dev/null";
+  const int rc = std::system(command.c_str());
+  fs::remove(data);
+  fs::remove(script);
+  return rc == 0;
 }
 
 MachineInfo DescribeMachine() {

@@ -4,7 +4,11 @@
 // (not snapped to them), and is seen by the camera as its start point and vector in pixels.
 // stroke_source: commanded reproduces the reference instead (§1.6): the commanded endpoints of the
 // actions, whatever the robot did.
+#include <cairo.h>
+
 #include <cmath>
+
+#include "mops/error.hpp"
 
 #include "mops/simulator.hpp"
 
@@ -132,6 +136,46 @@ class Kinematic final : public Simulator {
     }
     if (start >= 0) rollout->strokes.push_back(make(action_at(start), to_board(onset), to_board(tips.back())));
     rollout->status = SimulationStatus::kOk;
+  }
+
+  /// The camera image: the board (as the camera sees it) on a grey table, the ink in red.
+  bool Render(const Scene& scene, const Rollout& rollout, const std::filesystem::path& png) const override {
+    const CameraModel& camera = scene.camera(o_.camera);
+    const Body& board = scene.body(o_.board);
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, camera.width, camera.height);
+    cairo_t* cr = cairo_create(surface);
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_paint(cr);
+    const double hx = board.size.x() / 2, hy = board.size.y() / 2, hz = board.size.z() / 2;
+    const Eigen::Vector3d corners[4] = {{-hx, -hy, hz}, {hx, -hy, hz}, {hx, hy, hz}, {-hx, hy, hz}};
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d px = camera.Project(board.pose * corners[k]);
+      if (k == 0) {
+        cairo_move_to(cr, px.x(), px.y());
+      } else {
+        cairo_line_to(cr, px.x(), px.y());
+      }
+    }
+    cairo_close_path(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.85, 0.05, 0.05);
+    cairo_set_line_width(cr, 2.5);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const InkStroke& st : rollout.strokes) {
+      if (!st.pixel_start.allFinite() || !st.pixel_vector.allFinite()) continue;
+      cairo_move_to(cr, st.pixel_start.x(), st.pixel_start.y());
+      cairo_line_to(cr, st.pixel_start.x() + st.pixel_vector.x(), st.pixel_start.y() + st.pixel_vector.y());
+      cairo_stroke(cr);
+    }
+    cairo_destroy(cr);
+    const cairo_status_t rc = cairo_surface_write_to_png(surface, png.c_str());
+    cairo_surface_destroy(surface);
+    if (rc != CAIRO_STATUS_SUCCESS) throw Error("cannot write " + png.string() + ": " + cairo_status_to_string(rc));
+    return true;
   }
 
  private:

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mops {
 
@@ -17,6 +18,10 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
 
 /// Reads a whole file. Throws Error naming the path.
 std::string ReadFile(const std::filesystem::path& path);
+
+/// Plots values over their index as PNG with gnuplot (best so far as a second line), on a log
+/// scale when they span decades. Returns false (after a warning) when gnuplot is not installed.
+bool PlotCosts(const std::filesystem::path& png, const std::string& title, const std::vector<double>& values);
 
 /// The machine a run ran on.
 struct MachineInfo {

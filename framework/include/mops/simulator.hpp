@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,6 +55,15 @@ struct Rollout {
 class Simulator : public PluginObject {
  public:
   Rollout Simulate(const Scene& scene, const Trajectory& trajectory, const PlanExecution& plan) const;
+
+  /// Writes a picture of the outcome as PNG (for people and for vision-model feedback). Returns
+  /// false when this simulator draws no pictures; throws Error when the file cannot be written.
+  virtual bool Render(const Scene& scene, const Rollout& rollout, const std::filesystem::path& png) const {
+    (void)scene;
+    (void)rollout;
+    (void)png;
+    return false;
+  }
 
  protected:
   virtual void DoSimulate(const Scene& scene, const Trajectory& trajectory, const PlanExecution& plan,
