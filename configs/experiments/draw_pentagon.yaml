@@ -1,0 +1,21 @@
+# MOPS on the pentagon of the drawing domain, offline: the LLM is replayed from a transcript shipped
+# with the project, CMA-ES tunes the program's parameters, aula solves every candidate's motion,
+# the kinematic simulator extracts the ink the camera sees, and the pentagon task scores it.
+description: MOPS draws an equilateral pentagon (replayed LLM)
+method: mops
+seed: 1
+defaults:
+  optimizer: cmaes
+  solver: aula
+  simulator: kinematic
+llm:
+  plugin: replay
+  options:
+    transcript: ../../assets/transcripts/draw_pentagon_mops.yaml
+environment:
+  plugin: draw
+task:
+  plugin: pentagon
+run:
+  budget: 1000
+  max_feedbacks: 2

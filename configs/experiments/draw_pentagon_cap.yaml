@@ -1,0 +1,18 @@
+# CAP on the pentagon of the drawing domain, offline with a replayed LLM.
+description: Code-as-Policies draws the pentagon (replayed LLM)
+method: cap
+seed: 1
+defaults:
+  solver: aula
+  simulator: kinematic
+llm:
+  plugin: replay
+  options:
+    transcript: ../../assets/transcripts/draw_pentagon_cap.yaml
+environment:
+  plugin: draw
+task:
+  plugin: pentagon
+run:
+  budget: 1000
+  max_feedbacks: 2
