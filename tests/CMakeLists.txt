@@ -77,4 +77,4 @@ mops_test_executable(mops_conformance_tests
   conformance/optimizer/builtin_optimizers_test.cpp
   conformance/configs_test.cpp)
 
-mops_test_executable(mops_cli_tests cli/cli_test.cpp)
+mops_test_executable(mops_cli_tests cli/cli_test.cpp cli/meta_loop_test.cpp)

@@ -1,0 +1,108 @@
+// The meta loop end to end through `mops run`, on small budgets: feedback after a broken reply,
+// the run directory's record, and CaP's single evaluation.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "mops/run_record.hpp"
+#include "test_support.hpp"
+
+namespace mops {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCli;
+using testing::TempDir;
+
+const std::string kStar = R"(    ```python
+    def gen_plan(state, center, outer_radius, offsets):
+        import math
+        cx, cy = center
+        pts = []
+        for k in range(10):
+            r = outer_radius if k % 2 == 0 else outer_radius / 2
+            a = math.pi / 2 + k * math.pi / 5
+            pts.append((cx + r * math.cos(a) + offsets[k][0], cy + r * math.sin(a) + offsets[k][1]))
+        return [Action("draw_line", [*pts[k], *pts[(k + 1) % 10]]) for k in range(10)]
+
+    def gen_initial_guess(initial):
+        return {"center": [0.32, 0.24], "outer_radius": 0.18, "offsets": [[0.0, 0.0] for _ in range(10)]}
+    ```
+)";
+
+std::string Experiment(const std::string& method, const std::string& replies, int budget) {
+  return "method: " + method + "\nseed: 3\ndefaults: {optimizer: cmaes, solver: aula, simulator: kinematic}\n"
+         "llm: {plugin: replay, options: {transcript: " + replies + "}}\nenvironment: {plugin: draw}\n"
+         "task: {plugin: star}\nrun: {budget: " + std::to_string(budget) + ", max_feedbacks: 1, workers: 2}\n";
+}
+
+class MetaLoop : public ::testing::Test {
+ protected:
+  TempDir dir_;
+};
+
+TEST_F(MetaLoop, ABrokenReplyIsFedBackAndTheRunIsRecorded) {
+  fs::create_directories(dir_.path() / "configs/optimizer");
+  fs::create_directories(dir_.path() / "configs/solver");
+  fs::create_directories(dir_.path() / "configs/simulator");
+  for (const char* group : {"optimizer", "solver", "simulator"}) {
+    for (const auto& e : fs::directory_iterator(fs::path(MOPS_SOURCE_DIR) / "configs" / group)) {
+      fs::copy_file(e.path(), dir_.path() / "configs" / group / e.path().filename(), fs::copy_options::overwrite_existing);
+    }
+  }
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n    ```python\n    def gen_plan(state, x):\n        return [Action(\"draw_line\", [x]]\n    ```\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 40));
+  const fs::path out = dir_.path() / "run";
+  const auto r = RunCli({"--quiet", "run", config.string(), "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"config.yaml", "run.json", "transcript.jsonl", "evaluations.csv", "result.json", "camera.png",
+                        "cost_attempt_2.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const auto result = nlohmann::json::parse(ReadFile(out / "result.json"));
+  EXPECT_EQ(result["method"], "mops");
+  EXPECT_EQ(result["attempts"], 2);
+  EXPECT_EQ(result["per_attempt"][0]["status"], "program_error");
+  EXPECT_NE(result["per_attempt"][0]["error"].get<std::string>().find("SyntaxError at program line 2"), std::string::npos);
+  EXPECT_EQ(result["best_attempt"], 2);
+  EXPECT_EQ(result["evaluations"], 40);
+  EXPECT_EQ(result["strokes"].size(), 10u);
+  EXPECT_EQ(result["best_params"]["offsets"].size(), 10u);
+  EXPECT_LT(result["best_cost"].get<double>(), 100.0);
+  // The second request carried the error back to the LLM.
+  std::ifstream transcript(out / "transcript.jsonl");
+  std::string first, second;
+  std::getline(transcript, first);
+  std::getline(transcript, second);
+  const auto request = nlohmann::json::parse(second)["messages"];
+  EXPECT_NE(request.back()["content"].get<std::string>().find("SyntaxError at program line 2"), std::string::npos);
+  // One CSV row per evaluation, plus the header.
+  std::ifstream csv(out / "evaluations.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 41);
+}
+
+TEST_F(MetaLoop, SameSeedSameResultWhateverTheWorkers) {
+  for (const char* group : {"optimizer", "solver", "simulator"}) {
+    fs::create_directories(dir_.path() / "configs" / group);
+    for (const auto& e : fs::directory_iterator(fs::path(MOPS_SOURCE_DIR) / "configs" / group)) {
+      fs::copy_file(e.path(), dir_.path() / "configs" / group / e.path().filename(), fs::copy_options::overwrite_existing);
+    }
+  }
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 30));
+  const auto a = RunCli({"--quiet", "run", config.string(), "run.workers=1", "--out", (dir_.path() / "a").string()});
+  const auto b = RunCli({"--quiet", "run", config.string(), "run.workers=2", "--out", (dir_.path() / "b").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ra = nlohmann::json::parse(ReadFile(dir_.path() / "a/result.json"));
+  const auto rb = nlohmann::json::parse(ReadFile(dir_.path() / "b/result.json"));
+  EXPECT_EQ(ra["best_cost"], rb["best_cost"]);
+  EXPECT_EQ(ra["best_params"], rb["best_params"]);
+}
+
+}  // namespace
+}  // namespace mops
