@@ -53,6 +53,7 @@ struct EvaluationDetail {
 struct AttemptSummary {
   int number = 0;
   std::vector<double> costs;  // per evaluation, in order
+  double wall_s = 0, program_s = 0, solve_s = 0, simulate_s = 0, cost_s = 0;
   std::string status = "not_run";  // ok, llm_error, no_code, program_error
   std::string error;
   double best_cost = INFINITY;
@@ -104,6 +105,7 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
   for (int a = 1; a <= attempts_allowed; ++a) {
     AttemptSummary attempt;
     attempt.number = a;
+    const auto attempt_start = std::chrono::steady_clock::now();
     const LlmReply reply = llm->Complete(conversation);
     transcript.Append(conversation, reply, experiment.Plugin(PluginKind::kLlm)->name);
     if (!reply) {
@@ -184,6 +186,10 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
         for (const auto& [name, value] : d.terms) terms += (terms.empty() ? "" : ";") + name + "=" + Num(value);
         for (double v : r.x) px += (px.empty() ? "" : ";") + Num(v);
         attempt.costs.push_back(r.value);
+        attempt.program_s += d.program_s;
+        attempt.solve_s += d.solve_s;
+        attempt.simulate_s += d.simulate_s;
+        attempt.cost_s += d.cost_s;
         std::fprintf(csv, "%d,%lld,%.17g,%d,%s,%.3g,%.6f,%.6f,%.6f,%.6f,%s,%s,%s\n", a, static_cast<long long>(r.index),
                      r.value, r.ok ? 1 : 0, d.solve_status.c_str(), d.violation, d.program_s, d.solve_s, d.simulate_s,
                      d.cost_s, Csv(terms).c_str(), Csv(r.ok ? d.error : r.error).c_str(), Csv(px).c_str());
@@ -225,6 +231,7 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
       for (const StopReason& sr : r.stop_reasons) attempt.stop_reasons.push_back(sr.name);
     }
     total_evaluations += attempt.evaluations;
+    attempt.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - attempt_start).count();
     attempt.status = "ok";
     attempt.best_params = method == "cap" ? std::string("null") : program.ParamsToJson(attempt.best_x);
     // The best plan once more, for its strokes and terms (evaluation is deterministic).
@@ -301,6 +308,8 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
     o["best_cost"] = std::isfinite(at.best_cost) ? json(at.best_cost) : json(nullptr);
     if (!at.error.empty()) o["error"] = at.error;
     o["stop_reasons"] = at.stop_reasons;
+    o["wall_s"] = at.wall_s;
+    o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
     per_attempt.push_back(o);
   }
   j["per_attempt"] = per_attempt;
