@@ -126,3 +126,34 @@ TEST(DrawCosts, HashParallelismWrapsModuloPi) {
 
 }  // namespace
 }  // namespace mops::draw
+
+namespace mops::draw {
+namespace {
+
+TEST(DrawCosts, AHandMadeHashCostsWhatItsTermsSay) {
+  // Verticals at u = 300 and 340, horizontals at v = 180 and 220, all 120 px long: spacing 40/120.
+  const std::vector<Stroke> hash = {{{300, 140}, {0, 120}}, {{340, 140}, {0, 120}}, {{260, 180}, {120, 0}},
+                                    {{260, 220}, {120, 0}}};
+  const CostReport r = HashCost(hash);
+  auto term = [&](const std::string& name) {
+    for (const auto& [n, v] : r.terms) {
+      if (n == name) return v;
+    }
+    return std::nan("");
+  };
+  EXPECT_NEAR(term("straightness"), 0.0, 1e-12);
+  EXPECT_NEAR(term("parallelism"), 0.0, 1e-12);
+  EXPECT_NEAR(term("perpendicularity"), 0.0, 1e-12);
+  // d_h = d_v = 40 / (120 + 1e-6): 300 * 2 * (1/3 - 0.33)^2 = 0.00667
+  EXPECT_NEAR(term("spacing"), 300.0 * 2 * std::pow(40.0 / (120 + 1e-6) - 0.33, 2), 1e-9);
+  EXPECT_NEAR(term("spacing"), 0.00667, 1e-5);
+  // Every crossing is at a third of both lines.
+  EXPECT_NEAR(term("intersection"), 0.0, 1e-9);
+  EXPECT_NEAR(term("length_consistency"), 0.0, 1e-12);
+  EXPECT_NEAR(term("length_balance"), 0.0, 1e-12);
+  EXPECT_EQ(term("size"), 0.0);
+  EXPECT_NEAR(r.total, 0.00667, 1e-5);
+}
+
+}  // namespace
+}  // namespace mops::draw
