@@ -10,13 +10,19 @@
 #include "mops/config_node.hpp"
 #include "mops/error.hpp"
 #include "mops/log.hpp"
+#include "mops/plan_evaluation.hpp"
 #include "mops/program.hpp"
+#include "mops/registry.hpp"
 #include "mops/run_record.hpp"
 
 namespace mops::cli {
 namespace {
 
 struct ProgramRun {
+  std::string environment;
+  std::string task;
+  std::string solver = "aula";
+  std::string simulator = "kinematic";
   std::string program;
   std::string method = "mops";
   std::string state_file;
@@ -81,7 +87,7 @@ ProgramState ReadState(const std::string& file) {
 }
 
 // --params: a JSON list of numbers (the flat vector), or the program's own structure.
-void FlattenJson(const nlohmann::json& j, std::vector<double>* out) {
+void FlattenJson(const nlohmann::ordered_json& j, std::vector<double>* out) {
   if (j.is_number()) {
     out->push_back(j.get<double>());
   } else if (j.is_array() || j.is_object()) {
@@ -89,7 +95,7 @@ void FlattenJson(const nlohmann::json& j, std::vector<double>* out) {
   }
 }
 
-int Run(const ProgramRun& r) {
+int Run(const GlobalFlags& flags, const ProgramRun& r) {
   const std::string text = ReadFile(r.program);
   std::optional<std::string> code = ExtractCode(text);
   if (!code) {
@@ -105,6 +111,26 @@ int Run(const ProgramRun& r) {
   spec.state = ReadState(r.state_file);
   if (r.state_file.empty()) spec.state.class_name = "DrawState";
   spec.skills = r.skills;
+  // With an environment, the program sees its state and skills, and the plan is scored.
+  std::optional<PluginRegistry> registry;
+  PluginPtr<Environment> environment;
+  PluginPtr<Task> task;
+  if (!r.environment.empty()) {
+    std::vector<std::filesystem::path> dirs;
+    for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
+    registry = PluginRegistry::Scan(dirs);
+    environment = registry->Create<Environment>(r.environment, nullptr, OptionsContext{});
+    spec.state = environment->ProgramStateOf(environment->InitialScene());
+    spec.skills = environment->SkillNames();
+    if (!r.task.empty()) {
+      const PluginEntry& entry = registry->Find(PluginKind::kTask, r.task);
+      if (entry.info->environment != r.environment) {
+        std::cerr << "error: task '" << r.task << "' belongs to environment '" << entry.info->environment << "'\n";
+        return 2;
+      }
+      task = registry->Create<Task>(r.task, nullptr, OptionsContext{});
+    }
+  }
   spec.limits.cpu_seconds = r.cpu_seconds;
   Program::LoadResult loaded = Program::Load(spec);
   if (loaded.error) {
@@ -128,7 +154,7 @@ int Run(const ProgramRun& r) {
     if (!r.params.empty()) {
       std::vector<double> given;
       try {
-        FlattenJson(nlohmann::json::parse(r.params), &given);
+        FlattenJson(nlohmann::ordered_json::parse(r.params), &given);
       } catch (const std::exception& e) {
         std::cerr << "error: --params is not JSON: " << e.what() << "\n";
         return 2;
@@ -161,6 +187,17 @@ int Run(const ProgramRun& r) {
     for (std::size_t k = 0; k < a.params.size(); ++k) std::cout << (k ? ", " : "") << ParamText(a.params[k]);
     std::cout << ")\n";
   }
+  if (environment && task) {
+    auto solver = registry->Create<TrajectorySolver>(r.solver, nullptr, OptionsContext{});
+    auto simulator = registry->Create<Simulator>(r.simulator, nullptr, OptionsContext{});
+    const PlanEvaluation e =
+        EvaluatePlan(*environment, *solver, *simulator, *task, plan.actions, environment->InitialScene(), 1e10);
+    std::cout << "cost: " << Num(e.cost.total) << " (target " << Num(task->SuccessTarget()) << ")";
+    if (!e.cost.note.empty()) std::cout << " — " << e.cost.note;
+    std::cout << "\n";
+    for (const auto& [name, value] : e.cost.terms) std::cout << "  " << name << " " << Num(value) << "\n";
+    if (!e.error.empty()) std::cout << "problem: " << e.error << "\n";
+  }
   return 0;
 }
 
@@ -173,6 +210,11 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
   CLI::App* run = program->add_subcommand(
       "run", "Run a program (an LLM reply with ```python blocks, or a .py file): its parameters and its plan");
   run->add_option("--program", options.program, "The reply or .py file")->required()->check(CLI::ExistingFile);
+  run->add_option("--environment", options.environment,
+                  "Environment plugin: the program gets its state and skills (instead of --state/--skills)");
+  run->add_option("--task", options.task, "Task plugin of that environment: the plan is executed and scored");
+  run->add_option("--solver", options.solver, "Solver plugin used with --task")->capture_default_str();
+  run->add_option("--simulator", options.simulator, "Simulator plugin used with --task")->capture_default_str();
   run->add_option("--method", options.method, "mops (gen_initial_guess), proc3s (gen_domain) or cap (gen_plan only)")
       ->check(CLI::IsMember({"mops", "proc3s", "cap"}))
       ->capture_default_str();
@@ -185,7 +227,7 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
   run->callback([&flags, exit_code] {
     SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
     try {
-      *exit_code = Run(options);
+      *exit_code = Run(flags, options);
     } catch (const std::exception& e) {
       std::cerr << "error: " << e.what() << "\n";
       *exit_code = 2;

@@ -167,3 +167,24 @@ TEST(CliProgram, RunsAProgramAndPrintsItsPlan) {
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+TEST(CliProgram, WithAnEnvironmentAndTaskThePlanIsScored) {
+  const std::string star = std::string(MOPS_SOURCE_DIR) + "/assets/transcripts/draw_star_mops.yaml";
+  testing::TempDir dir;
+  // The second reply of the shipped star transcript, as a reply file.
+  const ConfigNode replies = LoadYamlFile(star);
+  const auto reply = dir.Write("reply.md", replies.Find("replies")->items()[1].scalar());
+  const auto r = testing::RunCli({"program", "run", "--environment", "draw", "--task", "star", "--program", reply.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("plan: 10 actions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cost: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("angular_spacing"), std::string::npos) << r.out;
+  const auto wrong = testing::RunCli({"program", "run", "--environment", "draw", "--task", "circle", "--program", reply.string()});
+  EXPECT_NE(wrong.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace mops
