@@ -19,6 +19,7 @@
 namespace mops {
 namespace {
 
+namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 std::string Num(double v) {
@@ -268,6 +269,11 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
         info.errors += (info.errors.empty() ? "" : "; ") + std::to_string(count) + " evaluations: " + kind;
       }
       info.final_state = environment->StateText(scene);
+      // The picture of the attempt's best outcome, for vision models (and for people).
+      const fs::path picture = record.directory() / ("camera_attempt_" + std::to_string(a) + ".png");
+      if (stored.has_best && simulator->Render(scene, stored.best.rollout, picture)) {
+        info.images.push_back(ImageContent{"image/png", Base64(ReadFile(picture))});
+      }
       conversation.push_back(prompts.Feedback(info));
     }
   }

@@ -16,6 +16,9 @@ struct Experiment;
 /// Throws Error naming the path when it cannot be written.
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view content);
 
+/// Standard base64 (RFC 4648, with padding), e.g. for images sent to vision models.
+std::string Base64(std::string_view bytes);
+
 /// Reads a whole file. Throws Error naming the path.
 std::string ReadFile(const std::filesystem::path& path);
 
