@@ -1,44 +1,22 @@
-// Task 'star' of the drawing domain: cost terms, weights and constants of
-// shared/reference/mops-reference.md §2, over the strokes the camera sees.
-#include "draw_geometry.hpp"
-#include "mops/simulator.hpp"
-#include "mops/task.hpp"
+// Task 'star' of the drawing domain (shared/reference/mops-reference.md §2.1).
+#include "draw_task.hpp"
 
 namespace mops::draw {
 namespace {
 
-struct Options {
-  double target = 1.0;
+CostReport Score(const std::vector<Stroke>& strokes, const DrawTaskOptions&) { return StarCost(strokes); }
 
-  static void Declare(OptionsDeclaration<Options>& d) {
-    d.Add("target", &Options::target,
-          "Success when the cost is at most this (the reference's MOPS uses 0.02 with commanded strokes; "
-          "PRoC3S's 1.0 suits executed strokes).")
-        .AtLeast(0);
-
-  }
-};
-
-class StarTask final : public Task {
+class StarTask final : public DrawTask<DrawTaskOptions> {
  public:
-  explicit StarTask(const Options& options) : options_(options) {}
-  std::string Goal() const override {
-    return "Draw a five-pointed star on the whiteboard: ten straight lines whose ends meet, alternating between five outer and five inner points, with no lines crossing (not a pentagram).";
-  }
-  double SuccessTarget() const override { return options_.target; }
-
- protected:
-  void DoCost(const Rollout& rollout, CostReport* report) const override {
-    std::vector<Stroke> strokes;
-    for (const InkStroke& s : rollout.strokes) strokes.push_back(Stroke{s.pixel_start, s.pixel_vector});
-    *report = StarCost(strokes);
-  }
-
- private:
-  Options options_;
+  explicit StarTask(const DrawTaskOptions& o)
+      : DrawTask(o,
+                 "Draw a five-pointed star on the whiteboard: ten straight lines whose ends meet, alternating "
+                 "between five outer and five inner points, with no lines crossing (not a pentagram).",
+                 &Score) {}
 };
 
 }  // namespace
 }  // namespace mops::draw
 
-MOPS_TASK_PLUGIN("draw", "star", "A five-pointed star, 10 lines (cost terms of the reference, §2.1)", mops::draw::StarTask, mops::draw::Options)
+MOPS_TASK_PLUGIN("draw", "star", "A five-pointed star, 10 lines (cost terms of the reference, §2.1)",
+                 mops::draw::StarTask, mops::draw::DrawTaskOptions)
