@@ -5,7 +5,8 @@
 namespace mops::draw {
 namespace {
 
-struct HashOptions : DrawTaskOptions {
+struct HashOptions {
+  double target = 1.0;
   bool reference_compat = false;
   static void Declare(OptionsDeclaration<HashOptions>& d) {
     d.Add("target", &HashOptions::target,
