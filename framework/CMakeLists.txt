@@ -41,7 +41,7 @@ set_target_properties(mops_framework PROPERTIES OUTPUT_NAME mops_framework VERSI
 install(TARGETS mops_framework LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 
 find_package(CLI11 REQUIRED)
-add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp)
+add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp cli/sweep.cpp)
 target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(mops mops-program-worker)
 install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -18,6 +18,9 @@ struct GlobalFlags {
 /// Registers `mops bench …` on `app`; the callback runs it and sets `*exit_code`.
 void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 
+/// Registers `mops sweep` and `mops report`.
+void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code);
+
 /// Registers `mops program run`.
 void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 

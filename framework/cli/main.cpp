@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
 
   AddBenchCommand(app, flags, &exit_code);
   AddProgramCommand(app, flags, &exit_code);
+  AddSweepCommands(app, flags, &exit_code);
 
   try {
     app.parse(argc, argv);

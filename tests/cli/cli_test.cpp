@@ -188,3 +188,43 @@ TEST(CliProgram, WithAnEnvironmentAndTaskThePlanIsScored) {
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+TEST(CliSweep, RunsEveryRunResumesAndReports) {
+  testing::TempDir dir;
+  dir.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\n");
+  dir.Write("configs/optimizer/random_search.yaml", "plugin: random_search\n");
+  dir.Write("configs/experiments/base.yaml", "method: bbo\ndefaults: {optimizer: cmaes}\nrun: {budget: 60}\n"
+                                             "benchmark: {function: sphere, dimension: 3, x0: 1}\n");
+  const auto sweep = dir.Write("configs/sweeps/s.yaml", "base: ../experiments/base.yaml\nseeds: [1, 2]\n"
+                                                        "axes:\n  optimizer: [cmaes, random_search]\n");
+  const std::string out = (dir.path() / "sweep").string();
+  auto r = testing::RunCli({"--quiet", "sweep", sweep.string(), "--jobs", "2", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(fs::exists(dir.path() / "sweep" / ("run_" + std::to_string(i)) / "result.json")) << i;
+  }
+  // Resume: a run whose record is gone runs again; completed ones are skipped.
+  fs::remove(dir.path() / "sweep" / "run_2" / "run.json");
+  const auto before = fs::last_write_time(dir.path() / "sweep" / "run_0" / "result.json");
+  r = testing::RunCli({"sweep", sweep.string(), "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 runs already completed; 1 to run"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(dir.path() / "sweep" / "run_0" / "result.json"), before);
+  EXPECT_TRUE(fs::exists(dir.path() / "sweep" / "run_2" / "run.json"));
+  r = testing::RunCli({"report", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| optimizer=cmaes | 2 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| optimizer=random_search | 2 |"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir.path() / "sweep" / "report.csv"));
+  // A bad axis value fails before any run.
+  const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  run.budget: [10, -1]\n");
+  r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir.path() / "bad" / "run_0"));
+}
+
+}  // namespace
+}  // namespace mops
