@@ -61,4 +61,14 @@ if(MOPS_BUILD_BENCHMARKS)
 endif()
 
 install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/configs")
+
+# The CMake package of the SDK: find_package(mops CONFIG) gives mops::sdk and mops_add_plugin().
+include(CMakePackageConfigHelpers)
+set(MOPS_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/mops")
+install(EXPORT mopsTargets NAMESPACE mops:: DESTINATION "${MOPS_CMAKE_DIR}")
+configure_package_config_file(cmake/mopsConfig.cmake.in "${PROJECT_BINARY_DIR}/mopsConfig.cmake"
+                              INSTALL_DESTINATION "${MOPS_CMAKE_DIR}")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/mopsConfigVersion.cmake" COMPATIBILITY ExactVersion)
+install(FILES "${PROJECT_BINARY_DIR}/mopsConfig.cmake" "${PROJECT_BINARY_DIR}/mopsConfigVersion.cmake"
+              cmake/MopsPlugin.cmake DESTINATION "${MOPS_CMAKE_DIR}")
 install(DIRECTORY assets/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/assets")

@@ -38,7 +38,14 @@ target_link_libraries(mops_framework
   PUBLIC Boost::headers Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 set_target_properties(mops_framework PROPERTIES OUTPUT_NAME mops_framework VERSION ${PROJECT_VERSION} SOVERSION 0)
-install(TARGETS mops_framework LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS mops_framework EXPORT mopsTargets LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+# The SDK a plugin author links: the framework and its public headers.
+add_library(mops_sdk INTERFACE)
+target_link_libraries(mops_sdk INTERFACE mops_framework)
+set_target_properties(mops_sdk PROPERTIES EXPORT_NAME sdk)
+install(TARGETS mops_sdk EXPORT mopsTargets)
+install(DIRECTORY include/mops/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/mops" FILES_MATCHING PATTERN "*.hpp")
+install(FILES "${PROJECT_BINARY_DIR}/generated/include/mops/version.hpp" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/mops")
 
 find_package(CLI11 REQUIRED)
 add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp cli/sweep.cpp)

@@ -195,9 +195,18 @@ std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
   };
   std::error_code ec;
   fs::path dir = fs::absolute(config_file, ec).parent_path();
+  // A config root holds a group folder with at least one preset (the source tree's llm/ folder of
+  // plugin sources does not count).
+  auto holds_presets = [](const fs::path& group_dir) {
+    std::error_code e;
+    for (const fs::directory_entry& entry : fs::directory_iterator(group_dir, e)) {
+      if (entry.path().extension() == ".yaml" || entry.path().extension() == ".yml") return true;
+    }
+    return false;
+  };
   while (!dir.empty()) {
     bool has_group = false;
-    for (const std::string& g : ConfigGroups()) has_group |= fs::is_directory(dir / g);
+    for (const std::string& g : ConfigGroups()) has_group |= holds_presets(dir / g);
     if (has_group) {
       add(dir);
       break;
