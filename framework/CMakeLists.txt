@@ -16,6 +16,7 @@ add_library(mops_framework SHARED
   src/prompt.cpp
   src/plugin.cpp
   src/registry.cpp
+  src/conformance.cpp
   src/rng.cpp
   src/robot_model.cpp
   src/run_record.cpp

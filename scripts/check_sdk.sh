@@ -21,6 +21,7 @@ if MOPS_PLUGIN_PATH="$tmp/example/broken" "$host" --quiet run "$root/examples/tr
   echo "check_sdk: the broken copy was accepted" >&2
   exit 1
 fi
+MOPS_PLUGIN_PATH="$tmp/example" "$host" check task/triangle >/dev/null
 grep -q "was built for plugin API version 999" "$tmp/broken.err"
 [ "$(stat -c %Y "$host")" = "$before" ]  # the host was not rebuilt
 echo "check_sdk: the out-of-tree triangle task builds against the installed mops and runs; the broken copy is refused"

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "commands.hpp"
+#include "mops/conformance.hpp"
 #include "mops/error.hpp"
 #include "mops/experiment.hpp"
 #include "mops/log.hpp"
@@ -119,6 +120,31 @@ int Describe(const GlobalFlags& flags, const std::string& id) {
   return 0;
 }
 
+// The conformance checks on one found plugin; exit 1 when any fails.
+int Check(const GlobalFlags& flags, const std::string& id) {
+  const std::size_t slash = id.find('/');
+  const std::optional<PluginKind> kind =
+      slash == std::string::npos ? std::nullopt : ParsePluginKind(id.substr(0, slash));
+  if (!kind) {
+    std::cerr << "error: name the plugin as <kind>/<name>, e.g. task/star\n";
+    return 2;
+  }
+  const PluginRegistry registry = LoadRegistry(flags);
+  const PluginEntry& e = registry.Find(*kind, id.substr(slash + 1));
+  std::cout << "checking " << id << " (" << e.library_path.string() << ")\n";
+  int failed = 0;
+  for (const ConformanceCheck& c : CheckConformance(registry, *kind, id.substr(slash + 1))) {
+    const char* mark = c.outcome == ConformanceCheck::Outcome::kPass   ? "pass"
+                       : c.outcome == ConformanceCheck::Outcome::kSkip ? "skip"
+                                                                       : "FAIL";
+    failed += c.outcome == ConformanceCheck::Outcome::kFail;
+    std::cout << "  " << mark << "  " << Pad(c.name, 26) << c.what << "\n";
+    if (!c.detail.empty()) std::cout << "        " << c.detail << "\n";
+  }
+  std::cout << (failed ? std::to_string(failed) + " check(s) failed" : std::string("all checks passed")) << "\n";
+  return failed ? 1 : 0;
+}
+
 int Validate(const GlobalFlags& flags, const std::string& file, const std::vector<std::string>& override_texts) {
   const PluginRegistry registry = LoadRegistry(flags);
   const std::vector<Override> overrides = ParseOverrides(override_texts);
@@ -190,6 +216,10 @@ int main(int argc, char** argv) {
   CLI::App* describe = app.add_subcommand("describe", "Show a plugin's options: type, default, range, description");
   describe->add_option("plugin", id, "<kind>/<name>, e.g. optimizer/cmaes")->required();
   describe->callback(guarded([&] { return Describe(flags, id); }));
+
+  CLI::App* check = app.add_subcommand("check", "Run the plugin conformance checks on one plugin");
+  check->add_option("plugin", id, "<kind>/<name>, e.g. task/triangle")->required();
+  check->callback(guarded([&] { return Check(flags, id); }));
 
   std::string file;
   std::vector<std::string> overrides;

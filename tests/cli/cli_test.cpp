@@ -56,6 +56,17 @@ TEST_F(Cli, DescribeShowsTheOptions) {
   EXPECT_TRUE(Has(bad.err, "Did you mean 'cmaes'?")) << bad.err;
 }
 
+TEST_F(Cli, CheckRunsTheConformanceChecks) {
+  const auto r = RunCli({"check", "task/star"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_TRUE(Has(r.out, "pass  task_behaviour")) << r.out;
+  EXPECT_TRUE(Has(r.out, "all checks passed")) << r.out;
+  const auto bad = RunCli({"check", "task/stra"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(Has(bad.err, "Did you mean 'star'?")) << bad.err;
+  EXPECT_EQ(RunCli({"check", "star"}).exit_code, 2);
+}
+
 TEST_F(Cli, ValidateAcceptsAGoodExperiment) {
   const auto r = Validate("defaults: {optimizer: cmaes}\nseed: 2\n");
   EXPECT_EQ(r.exit_code, 0) << r.err;

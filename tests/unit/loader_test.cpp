@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "mops/conformance.hpp"
 #include "mops/error.hpp"
 #include "mops/optimizer.hpp"
 #include "mops/registry.hpp"
@@ -98,6 +99,26 @@ TEST(Loader, ThrowingFactoryIsAClearErrorNamingTheFile) {
     EXPECT_NE(m.find("fixture_throwing_factory.so"), std::string::npos) << m;
     EXPECT_NE(m.find("failed to construct: fixture constructor refuses to work"), std::string::npos) << m;
   }
+}
+
+// The checks `mops check` runs: the good fixture passes them all; the throwing one fails exactly
+// the construction check, with the constructor's message, and the others still run.
+TEST(Conformance, GoodPassesAndThrowingFactoryFailsOnlyConstruction) {
+  const PluginRegistry good = PluginRegistry::Scan({Fixture("good")});
+  const std::vector<ConformanceCheck> passed = CheckConformance(good, PluginKind::kOptimizer, "fixture_good");
+  ASSERT_EQ(passed.size(), 4u);
+  for (const ConformanceCheck& c : passed) EXPECT_EQ(c.outcome, ConformanceCheck::Outcome::kPass) << c.name << c.detail;
+
+  const PluginRegistry bad = PluginRegistry::Scan({Fixture("throwing_factory")});
+  int failures = 0;
+  for (const ConformanceCheck& c : CheckConformance(bad, PluginKind::kOptimizer, "fixture_throwing")) {
+    if (c.outcome != ConformanceCheck::Outcome::kFail) continue;
+    ++failures;
+    EXPECT_EQ(c.name, "constructs_from_defaults");
+    EXPECT_NE(c.detail.find("fixture constructor refuses to work"), std::string::npos) << c.detail;
+  }
+  EXPECT_EQ(failures, 1);
+  EXPECT_THROW(CheckConformance(good, PluginKind::kOptimizer, "fixture_goo"), PluginError);
 }
 
 TEST(Loader, ThrowingInfoIsRecordedNotFatal) {

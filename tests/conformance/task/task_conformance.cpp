@@ -1,5 +1,5 @@
-// Conformance suite of the task plugins: the generic part for now; behavioural cases with known
-// answers are added beside it as task plugins arrive.
+// Conformance suite of the task plugins: the generic checks plus the task ones (a loaded
+// environment, goal text, a finite success target, an empty rollout that is not a success).
 #include "mops/task.hpp"
 #include "../plugin_conformance.hpp"
 
@@ -7,6 +7,8 @@ namespace mops {
 namespace {
 
 MOPS_GENERIC_CONFORMANCE(TaskConformance, Task);
+MOPS_DETAIL_CONFORMANCE_CASE(TaskConformance, Task, NamesItsEnvironment, "task_environment")
+MOPS_DETAIL_CONFORMANCE_CASE(TaskConformance, Task, Behaviour, "task_behaviour")
 
 }  // namespace
 }  // namespace mops
