@@ -23,6 +23,12 @@ mops_fixture(fixture_wrong_print wrong_print wrong_header.cpp
 mops_fixture(fixture_throwing_factory throwing_factory throwing.cpp DEFINES FIXTURE_NAME="fixture_throwing")
 mops_fixture(fixture_throwing_info throwing_info throwing.cpp
              DEFINES FIXTURE_NAME="fixture_throwing_info" THROW_IN_INFO)
+# A plugin whose shared-library dependency is not on the search path (no RPATH to it).
+add_library(fixture_dependency SHARED fixtures/plugins/dependency.cpp)
+set_target_properties(fixture_dependency PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/dependency_lib")
+mops_fixture(fixture_missing_dependency missing_dependency good.cpp DEFINES FIXTURE_NAME="fixture_missing_dependency")
+target_link_libraries(fixture_missing_dependency PRIVATE -Wl,--no-as-needed fixture_dependency)
+set_target_properties(fixture_missing_dependency PROPERTIES SKIP_BUILD_RPATH ON)
 add_library(fixture_no_alias MODULE fixtures/plugins/no_alias.cpp)
 set_target_properties(fixture_no_alias PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/no_alias")
 list(APPEND fixture_targets fixture_no_alias)

@@ -1,5 +1,7 @@
 #include "mops/registry.hpp"
 
+#include <dlfcn.h>
+
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
@@ -71,7 +73,15 @@ void PluginRegistry::LoadFile(const fs::path& path) {
   // Local scope: plugins must not see each other's symbols (Simbody and SUNDIALS clash).
   library->load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
   if (ec) {
-    problem(LoadProblem::Severity::kWarning, "cannot be loaded as a shared library: " + ec.message() +
+    // boost::dll's error code says only "Bad file descriptor"; dlerror() names the missing library
+    // or the undefined symbol, which is what the author needs.
+    std::string reason = ec.message();
+    if (void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      dlclose(handle);
+    } else if (const char* text = dlerror()) {
+      reason = text;
+    }
+    problem(LoadProblem::Severity::kWarning, "cannot be loaded as a shared library: " + reason +
                                                  " (a missing dependency? run 'ldd " + path.string() + "')");
     return;
   }

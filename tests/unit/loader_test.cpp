@@ -61,6 +61,15 @@ TEST(Loader, FileThatIsNotALibraryIsAWarningNotACrash) {
   EXPECT_NE(r.problems()[0].message.find("cannot be loaded as a shared library"), std::string::npos);
 }
 
+TEST(Loader, MissingDependencyNamesTheLibraryThatIsMissing) {
+  const PluginRegistry r = PluginRegistry::Scan({Fixture("missing_dependency")});
+  EXPECT_FALSE(r.Has(PluginKind::kOptimizer, "fixture_missing_dependency"));
+  ASSERT_EQ(r.problems().size(), 1u);
+  const std::string m = r.problems()[0].message;
+  EXPECT_NE(m.find("libfixture_dependency.so: cannot open shared object file"), std::string::npos) << m;
+  EXPECT_NE(m.find("run 'ldd "), std::string::npos) << m;
+}
+
 TEST(Loader, DuplicateNameNamesBothFiles) {
   const PluginRegistry r = PluginRegistry::Scan({Fixture("dup")});
   EXPECT_FALSE(r.Has(PluginKind::kOptimizer, "fixture_dup"));
