@@ -30,6 +30,9 @@ class DrawTask : public Task {
       : options_(options), goal_(std::move(goal)), cost_(cost) {}
   std::string Goal() const override { return goal_; }
   double SuccessTarget() const override { return options_.target; }
+  /// The wrong-line-count constant: the worst cost of a plan that draws (an infeasible plan's 1e10
+  /// clamps to 0). Chosen because it is the one task-independent bound the costs share.
+  double MaxError() const override { return kWrongCount; }
 
  protected:
   void DoCost(const Rollout& rollout, CostReport* report) const override {

@@ -32,6 +32,8 @@ class Triangle final : public mops::Task {
     return "Draw an equilateral triangle on the whiteboard: three straight sides of equal length whose ends meet.";
   }
   double SuccessTarget() const override { return options_.target; }
+  // Optional: where the normalised performance of reports reaches 0 (the wrong-count constant).
+  double MaxError() const override { return 123456789; }
 
  protected:
   void DoCost(const mops::Rollout& rollout, mops::CostReport* report) const override {

@@ -154,7 +154,8 @@ int RunReport(const std::string& sweep_dir) {
   const fs::path dir(sweep_dir);
   const json manifest = json::parse(ReadFile(dir / "sweep.json"));
   struct Group {
-    std::vector<double> costs, evaluations, walls;
+    std::vector<double> costs, evaluations, walls, performances;
+    std::set<double> max_errors;
     int successes = 0, runs = 0;
   };
   std::map<std::string, Group> groups;
@@ -175,6 +176,10 @@ int RunReport(const std::string& sweep_dir) {
     ++g.runs;
     if (r.value("success", false)) ++g.successes;
     if (r.contains("best_cost") && r["best_cost"].is_number()) g.costs.push_back(r["best_cost"].get<double>());
+    if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
+      g.performances.push_back(r["normalised_performance"].get<double>());
+      g.max_errors.insert(r["max_error"].get<double>());
+    }
     g.evaluations.push_back(r.value("evaluations", 0.0));
     g.walls.push_back(r.value("wall_s", 0.0));
   }
@@ -187,18 +192,34 @@ int RunReport(const std::string& sweep_dir) {
     return std::pair<double, double>{m, s};
   };
   std::ostringstream md, csv;
-  md << "| runs of | n | success | best cost (mean ± 1.96 std) | evaluations | wall s |\n|---|---|---|---|---|---|\n";
-  csv << "group,runs,success_rate,cost_mean,cost_ci,evaluations_mean,wall_mean\n";
+  md << "| runs of | n | success | best cost (mean ± 1.96 std) | normalised performance (mean ± 1.96 std) | "
+        "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
+  csv << "group,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,evaluations_mean,"
+         "wall_mean\n";
+  std::set<double> all_max_errors;
   for (const auto& [key, g] : groups) {
     const auto [cm, cs] = stats(g.costs);
     const auto [em, es] = stats(g.evaluations);
     const auto [wm, ws] = stats(g.walls);
     (void)es;
     (void)ws;
+    // Only runs whose task defines a maximum error have a performance (a task-less bbo run has none).
+    const bool has_performance = !g.performances.empty();
+    const auto [pm, ps] = stats(g.performances);
+    all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
+    const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
     md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(cm) << " ± "
-       << Fmt(1.96 * cs) << " | " << Fmt(em) << " | " << Fmt(wm) << " |\n";
+       << Fmt(1.96 * cs) << " | " << (has_performance ? Fmt(pm) + " ± " + Fmt(1.96 * ps) : "–") << " | " << Fmt(em)
+       << " | " << Fmt(wm) << " |\n";
     csv << '"' << key << "\"," << g.runs << "," << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(cm) << ","
-        << Fmt(1.96 * cs) << "," << Fmt(em) << "," << Fmt(wm) << "\n";
+        << Fmt(1.96 * cs) << "," << (has_performance ? Fmt(pm) : "") << "," << (has_performance ? Fmt(1.96 * ps) : "")
+        << "," << max_error << "," << Fmt(em) << "," << Fmt(wm) << "\n";
+  }
+  if (!all_max_errors.empty()) {
+    md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max error "
+          "(defined by each task plugin, MaxError()):";
+    for (double m : all_max_errors) md << " " << Fmt(m);
+    md << ".\n";
   }
   if (!missing.empty()) {
     md << "\nMissing or failed runs:\n";

@@ -120,7 +120,7 @@ std::vector<ConformanceCheck> CheckConformance(const PluginRegistry& registry, P
       Require(registry.Has(PluginKind::kEnvironment, e.info->environment),
               "its environment '" + e.info->environment + "' is not a loaded environment plugin");
     });
-    run("task_behaviour", "goal text, a finite success target >= 0, and a finite cost for an empty rollout", [&] {
+    run("task_behaviour", "goal text, a finite target >= 0 below MaxError(), a finite cost above it for an empty rollout", [&] {
       if (required) throw Skip{"the plugin has required options"};
       PluginPtr<Task> task = registry.Create<Task>(name, nullptr, OptionsContext{});
       Require(!task->Goal().empty(), "Goal() is empty");
@@ -130,6 +130,9 @@ std::vector<ConformanceCheck> CheckConformance(const PluginRegistry& registry, P
       Require(std::isfinite(report.total), "the cost of an empty rollout is not finite");
       Require(report.total > target, "an empty rollout counts as success (cost " + std::to_string(report.total) +
                                          " <= target " + std::to_string(target) + ")");
+      const double max_error = task->MaxError();
+      Require(std::isnan(max_error) || max_error > target,
+              "MaxError() " + std::to_string(max_error) + " does not exceed the success target");
     });
   }
   return results;

@@ -1,6 +1,8 @@
 // The base-class halves of the plugin interfaces: argument checks, timing, result initialisation.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "mops/environment.hpp"
 #include "mops/error.hpp"
@@ -127,6 +129,14 @@ CompileResult Environment::Compile(const std::vector<Action>& actions, const Sce
   DoCompile(actions, scene, &result);
   if (!result.ok && result.error.empty()) result.error = "the environment could not compile the plan";
   return result;
+}
+
+double Task::MaxError() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+double NormalisedPerformance(double error, double max_error) {
+  if (std::isnan(error) || std::isnan(max_error) || max_error <= 0) return std::numeric_limits<double>::quiet_NaN();
+  const double e = std::max(error, 0.0);
+  return std::clamp(1 - std::log1p(e) / std::log1p(max_error), 0.0, 1.0);
 }
 
 CostReport Task::Cost(const Rollout& rollout) const {

@@ -291,6 +291,10 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
   outcome.success = best && best->best_cost <= target;
   j["success"] = outcome.success;
   j["best_cost"] = best ? json(best->best_cost) : json(nullptr);
+  const double max_error = task->MaxError();
+  const double performance = NormalisedPerformance(outcome.best_cost, max_error);
+  j["max_error"] = std::isnan(max_error) ? json(nullptr) : json(max_error);
+  j["normalised_performance"] = std::isnan(performance) ? json(nullptr) : json(performance);
   j["best_attempt"] = best ? json(best->number) : json(nullptr);
   j["attempts"] = static_cast<int>(attempts.size());
   j["evaluations"] = total_evaluations;

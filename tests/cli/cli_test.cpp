@@ -1,6 +1,8 @@
 // The mops command line, run as a user runs it.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "mops/run_record.hpp"
@@ -202,6 +204,29 @@ TEST(CliProgram, WithAnEnvironmentAndTaskThePlanIsScored) {
 
 namespace mops {
 namespace {
+
+// Runs whose task defines MaxError() get the paper's normalised performance, aggregated per group,
+// and the report states the maximum error it used; a run without a result is listed as missing.
+TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
+  testing::TempDir dir;
+  dir.Write("sweep.json", R"({"runs": [{"label": "optimizer=cmaes,seed=1", "dir": "run_0"},
+                                      {"label": "optimizer=cmaes,seed=2", "dir": "run_1"},
+                                      {"label": "optimizer=cmaes,seed=3", "dir": "run_2"}]})");
+  dir.Write("run_0/result.json", R"({"success": true, "best_cost": 0.5, "max_error": 100,
+                                     "normalised_performance": 0.8, "evaluations": 10, "wall_s": 1})");
+  dir.Write("run_1/result.json", R"({"success": false, "best_cost": 2, "max_error": 100,
+                                     "normalised_performance": 0.6, "evaluations": 30, "wall_s": 3})");
+  const auto r = testing::RunCli({"report", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // run_2 is missing
+  // mean 0.7, std 0.1414 -> 1.96 std = 0.2772
+  EXPECT_NE(r.out.find("| optimizer=cmaes | 2 | 1/2 | 1.25 ± 2.079 | 0.7 ± 0.2772 | 20 | 2 |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("max error (defined by each task plugin, MaxError()): 100."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("- run_2 (optimizer=cmaes,seed=3)"), std::string::npos) << r.out;
+  std::ifstream csv(dir.path() / "report.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(",0.7,0.2772,100,20,2"), std::string::npos) << text;
+}
 
 TEST(CliSweep, RunsEveryRunResumesAndReports) {
   testing::TempDir dir;

@@ -5,9 +5,20 @@
 #include <numbers>
 
 #include "draw_geometry.hpp"
+#include "mops/task.hpp"
 
 namespace mops::draw {
 namespace {
+
+// The paper's normalised performance with the drawing tasks' maximum error (kWrongCount).
+TEST(NormalisedPerformance, FollowsThePaperAndClamps) {
+  EXPECT_DOUBLE_EQ(NormalisedPerformance(0, kWrongCount), 1.0);
+  EXPECT_DOUBLE_EQ(NormalisedPerformance(kWrongCount, kWrongCount), 0.0);
+  EXPECT_NEAR(NormalisedPerformance(1.0, kWrongCount), 1 - std::log(2.0) / std::log1p(kWrongCount), 1e-15);
+  EXPECT_DOUBLE_EQ(NormalisedPerformance(kInfeasible, kWrongCount), 0.0);  // clamped
+  EXPECT_TRUE(std::isnan(NormalisedPerformance(1.0, std::nan(""))));
+  EXPECT_TRUE(std::isnan(NormalisedPerformance(std::nan(""), kWrongCount)));
+}
 
 struct Line {
   double x0, y0, x1, y1;

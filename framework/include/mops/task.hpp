@@ -26,12 +26,20 @@ class Task : public PluginObject {
   virtual std::string Goal() const = 0;
   /// Costs at or below this count as success.
   virtual double SuccessTarget() const = 0;
+  /// The error at which the normalised performance 1 - log(1+e)/log(1+max) reaches 0 (the paper's
+  /// figures; the paper never defines it). NaN (the default) = not defined: reports leave the
+  /// column empty. Must exceed SuccessTarget().
+  virtual double MaxError() const;
   /// The base throws Error for a NaN total (the evaluation engine records it as a failed evaluation).
   CostReport Cost(const Rollout& rollout) const;
 
  protected:
   virtual void DoCost(const Rollout& rollout, CostReport* report) const = 0;
 };
+
+/// 1 - log(1+error)/log(1+max_error), clamped to [0, 1]; NaN when max_error is NaN or error is not
+/// a number (a run without a result).
+double NormalisedPerformance(double error, double max_error);
 
 template <>
 struct PluginKindOf<Task> {
