@@ -178,7 +178,7 @@ int RunReport(const std::string& sweep_dir) {
     if (r.contains("best_cost") && r["best_cost"].is_number()) g.costs.push_back(r["best_cost"].get<double>());
     if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
       g.performances.push_back(r["normalised_performance"].get<double>());
-      g.max_errors.insert(r["max_error"].get<double>());
+      if (r.contains("max_error") && r["max_error"].is_number()) g.max_errors.insert(r["max_error"].get<double>());
     }
     g.evaluations.push_back(r.value("evaluations", 0.0));
     g.walls.push_back(r.value("wall_s", 0.0));
