@@ -49,7 +49,7 @@ install(DIRECTORY include/mops/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/mops" F
 install(FILES "${PROJECT_BINARY_DIR}/generated/include/mops/version.hpp" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/mops")
 
 find_package(CLI11 REQUIRED)
-add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp cli/sweep.cpp)
+add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp cli/sweep.cpp cli/report.cpp)
 target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(mops mops-program-worker)
 install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -23,6 +23,15 @@ packages=(
   python3-cmaes                           # the peer in benchmarks/ (run with /usr/bin/python3)
 )
 
+# --slurm: also what the Slurm backend's test needs (a single-node cluster it starts itself).
+# Not by default: on a workstation these packages register slurmctld/slurmd services.
+for arg in "$@"; do
+  case "$arg" in
+    --slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
+    *) echo "setup: unknown option $arg (known: --slurm)" >&2; exit 2 ;;
+  esac
+done
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

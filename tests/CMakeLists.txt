@@ -84,3 +84,10 @@ mops_test_executable(mops_conformance_tests
   conformance/configs_test.cpp)
 
 mops_test_executable(mops_cli_tests cli/cli_test.cpp cli/meta_loop_test.cpp)
+
+# The Slurm backend against a single-node Slurm the test starts and stops itself (needs root and
+# Debian's slurmctld, slurmd, slurm-client; skipped otherwise unless MOPS_REQUIRE_SLURM=1).
+add_test(NAME SlurmSweep.ArrayAfteranyReportAndResubmit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:mops>)
+set_tests_properties(SlurmSweep.ArrayAfteranyReportAndResubmit PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     LABELS slurm RESOURCE_LOCK slurm)

@@ -21,6 +21,9 @@ void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 /// Registers `mops sweep` and `mops report`.
 void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 
+/// `mops report <sweep_dir>`: report.md, report.csv and figures/; 1 when a run is missing or failed.
+int RunReport(const std::string& sweep_dir);
+
 /// Registers `mops program run`.
 void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 

@@ -165,9 +165,23 @@ int Validate(const GlobalFlags& flags, const std::string& file, const std::vecto
 }
 
 int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std::string>& override_texts,
-        const std::string& out, const std::string& command_line) {
+        const std::string& out, int sweep_index, const std::string& command_line) {
   const PluginRegistry registry = LoadRegistry(flags);
-  const Experiment e = ValidateExperiment(ComposeExperiment(file, ParseOverrides(override_texts)), registry);
+  std::vector<Override> overrides = ParseOverrides(override_texts);
+  fs::path experiment_file = file;
+  if (sweep_index >= 0) {  // run `sweep_index` of a sweep file (what a Slurm array task runs)
+    const Sweep sweep = LoadSweep(file);
+    if (static_cast<std::size_t>(sweep_index) >= sweep.runs.size()) {
+      throw Error("--sweep-index " + std::to_string(sweep_index) + " is out of range: sweep '" + sweep.name +
+                  "' (" + file + ") has " + std::to_string(sweep.runs.size()) + " runs, 0 to " +
+                  std::to_string(sweep.runs.size() - 1));
+    }
+    std::vector<Override> all = sweep.runs[static_cast<std::size_t>(sweep_index)].overrides;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    overrides = std::move(all);
+    experiment_file = sweep.base;
+  }
+  const Experiment e = ValidateExperiment(ComposeExperiment(experiment_file, overrides), registry);
   const RunOutcome outcome = RunExperiment(e, registry, RunRequest{out, command_line});
   std::cout << outcome.directory.string() << std::endl;
   return 0;
@@ -233,7 +247,10 @@ int main(int argc, char** argv) {
   run->add_option("config", file, "Experiment YAML file")->required()->check(CLI::ExistingFile);
   run->add_option("overrides", overrides, "key.path=value overrides");
   run->add_option("--out", out, "Run directory (default: runs/<name>/<time>_seed<seed>)");
-  run->callback(guarded([&] { return Run(flags, file, overrides, out, command_line); }));
+  int sweep_index = -1;
+  run->add_option("--sweep-index", sweep_index, "Run this run (from 0) of the sweep file given as config")
+      ->check(CLI::NonNegativeNumber);
+  run->callback(guarded([&] { return Run(flags, file, overrides, out, sweep_index, command_line); }));
 
   AddBenchCommand(app, flags, &exit_code);
   AddProgramCommand(app, flags, &exit_code);

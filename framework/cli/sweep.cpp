@@ -1,21 +1,20 @@
-// `mops sweep` (local process pool, resumable) and `mops report` (a table over a sweep's runs).
+// `mops sweep`: every run of a sweep, on local processes or as a Slurm job array, resumable.
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
-#include <cmath>
+#include <chrono>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
+#include <sstream>
+#include <thread>
 
 #include <boost/dll/runtime_symbol_info.hpp>
-#include <fcntl.h>
-
-#include <cstring>
-#include <sstream>
 
 #include "commands.hpp"
 #include "mops/error.hpp"
@@ -31,12 +30,19 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
 struct SweepArgs {
   std::string file;
   std::vector<std::string> overrides;
   std::string out;
   int jobs = 0;
+  std::string backend = "local";
+  int throttle = 0;
+  std::string partition, time, mem;
+  int cpus_per_task = 0;
+  bool wait = false;
+  bool dry_run = false;
 };
 
 std::string RunStatus(const fs::path& dir) {
@@ -49,74 +55,159 @@ std::string RunStatus(const fs::path& dir) {
   }
 }
 
-int RunSweep(const GlobalFlags& flags, const SweepArgs& a) {
+std::string RunDir(std::size_t i) { return "run_" + std::to_string(i); }
+
+// A sweep validated, its manifest written, and the runs still to do (their old directories gone).
+struct PreparedSweep {
+  Sweep sweep;
+  fs::path file;  // absolute
+  fs::path out;   // absolute
+  std::vector<std::size_t> todo;
+  int skipped = 0;
+};
+
+PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
   std::vector<fs::path> dirs;
   for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
   const PluginRegistry registry = PluginRegistry::Scan(dirs);
-  const Sweep sweep = LoadSweep(a.file);
-  const std::vector<Override> extra = ParseOverrides(a.overrides);
-  ValidateSweep(sweep, extra, registry);  // every run is checked before any runs
-  const fs::path out = a.out.empty() ? fs::path("sweeps") / sweep.name : fs::path(a.out);
-  fs::create_directories(out);
+  PreparedSweep p;
+  p.file = fs::absolute(a.file);
+  p.sweep = LoadSweep(p.file);
+  ValidateSweep(p.sweep, ParseOverrides(a.overrides), registry);  // every run is checked before any runs
+  p.out = fs::absolute(a.out.empty() ? fs::path("sweeps") / p.sweep.name : fs::path(a.out));
+  fs::create_directories(p.out);
   json manifest;
-  manifest["sweep"] = fs::absolute(a.file).string();
-  manifest["base"] = fs::absolute(sweep.base).string();
-  manifest["name"] = sweep.name;
+  manifest["sweep"] = p.file.string();
+  manifest["base"] = fs::absolute(p.sweep.base).string();
+  manifest["name"] = p.sweep.name;
+  manifest["overrides"] = a.overrides;
   manifest["runs"] = json::array();
-  for (const SweepRun& run : sweep.runs) {
+  for (const SweepRun& run : p.sweep.runs) {
     json overrides = json::array();
     for (const Override& o : run.overrides) overrides.push_back(o.text);
     for (const std::string& o : a.overrides) overrides.push_back(o);
-    manifest["runs"].push_back({{"index", run.index}, {"label", run.label}, {"dir", "run_" + std::to_string(run.index)},
-                                {"overrides", overrides}});
+    manifest["runs"].push_back(
+        {{"index", run.index}, {"label", run.label}, {"dir", RunDir(run.index)}, {"overrides", overrides}});
   }
-  WriteFileAtomic(out / "sweep.json", manifest.dump(2) + "\n");
-
-  const std::string self = boost::dll::program_location().string();
-  const int jobs = a.jobs > 0 ? a.jobs : 1;
-  std::vector<std::size_t> todo;
-  int skipped = 0;
-  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
-    const fs::path dir = out / ("run_" + std::to_string(i));
+  WriteFileAtomic(p.out / "sweep.json", manifest.dump(2) + "\n");
+  for (std::size_t i = 0; i < p.sweep.runs.size(); ++i) {
+    const fs::path dir = p.out / RunDir(i);
     if (RunStatus(dir) == "completed") {
-      ++skipped;
+      ++p.skipped;
       continue;
     }
     std::error_code ec;
     fs::remove_all(dir, ec);  // a failed or interrupted run starts again from nothing
-    todo.push_back(i);
+    p.todo.push_back(i);
   }
-  if (skipped) LogInfo(std::to_string(skipped) + " runs already completed; " + std::to_string(todo.size()) + " to run");
+  if (p.skipped) {
+    LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.todo.size()) + " to run");
+  }
+  return p;
+}
+
+// The command one run of the sweep is: `mops run <sweep> --sweep-index i [overrides] --out <dir>`.
+std::vector<std::string> RunCommand(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& p,
+                                    const std::string& index, const std::string& dir) {
+  std::vector<std::string> args = {boost::dll::program_location().string(), "--quiet"};
+  for (const std::string& d : flags.plugin_dirs) {
+    args.push_back("--plugin-path");
+    args.push_back(fs::absolute(d).string());
+  }
+  args.insert(args.end(), {"run", p.file.string(), "--sweep-index", index});
+  args.insert(args.end(), a.overrides.begin(), a.overrides.end());
+  args.insert(args.end(), {"--out", dir});
+  return args;
+}
+
+std::string Duration(double s) {
+  const long t = static_cast<long>(s + 0.5);
+  char b[32];
+  if (t >= 3600) {
+    std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  } else {
+    std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  }
+  return b;
+}
+
+// "12 done, 1 failed, 2 running, 30 waiting, ETA 4m10s": the ETA assumes the remaining runs go as
+// fast as the finished ones did.
+std::string ProgressText(const std::string& name, int done, int failed, std::size_t running, std::size_t waiting,
+                         double elapsed_s, int finished_here) {
+  std::string text = "sweep " + name + ": " + std::to_string(done) + " done, " + std::to_string(failed) +
+                     " failed, " + std::to_string(running) + " running, " + std::to_string(waiting) + " waiting";
+  if (finished_here > 0 && running + waiting > 0) {
+    // Wall time per finished run (parallel runs included) times the runs left.
+    text += ", ETA " + Duration(elapsed_s / finished_here * static_cast<double>(running + waiting));
+  }
+  return text;
+}
+
+pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (std::string& s : copy) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw Error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+// Runs a command and returns its exit code and what it printed (stdout and stderr together).
+std::pair<int, std::string> Capture(const std::vector<std::string>& args) {
+  int fds[2];
+  if (pipe(fds) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (std::string& s : copy) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
+  posix_spawn_file_actions_addclose(&fa, fds[0]);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(fds[1]);
+  if (rc != 0) {
+    close(fds[0]);
+    const bool slurm = args[0] == "sbatch" || args[0] == "squeue";
+    throw Error("cannot start '" + args[0] + "': " + std::strerror(rc) +
+                (slurm ? " (is Slurm's client, Debian's slurm-client, installed and on PATH?)" : ""));
+  }
+  std::string output;
+  char buffer[4096];
+  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    output.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
+}
+
+int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& p) {
+  const int jobs = a.jobs > 0 ? a.jobs : 1;
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   int done = 0, failed = 0;
   ProgressLine progress;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
-      const std::size_t i = todo[next++];
-      std::vector<std::string> args = {self, "--quiet"};
-      for (const std::string& d : flags.plugin_dirs) {
-        args.push_back("--plugin-path");
-        args.push_back(d);
-      }
-      args.push_back("run");
-      args.push_back(sweep.base.string());
-      for (const auto& o : manifest["runs"][i]["overrides"]) args.push_back(o.get<std::string>());
-      args.push_back("--out");
-      args.push_back((out / ("run_" + std::to_string(i))).string());
-      std::vector<char*> argv;
-      for (std::string& s : args) argv.push_back(s.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      const std::string log = (out / ("run_" + std::to_string(i) + ".log")).string();
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) throw Error("cannot start " + self + ": " + std::strerror(rc));
-      running[pid] = i;
+  const Clock::time_point start = Clock::now();
+  while (next < p.todo.size() || !running.empty()) {
+    while (next < p.todo.size() && static_cast<int>(running.size()) < jobs) {
+      const std::size_t i = p.todo[next++];
+      running[Spawn(RunCommand(flags, a, p, std::to_string(i), (p.out / RunDir(i)).string()),
+                    (p.out / (RunDir(i) + ".log")).string())] = i;
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
@@ -128,122 +219,193 @@ int RunSweep(const GlobalFlags& flags, const SweepArgs& a) {
       ++done;
     } else {
       ++failed;
-      LogWarning("run " + std::to_string(it->second) + " (" + sweep.runs[it->second].label + ") failed; see " +
-                 (out / ("run_" + std::to_string(it->second) + ".log")).string());
+      LogWarning("run " + std::to_string(it->second) + " (" + p.sweep.runs[it->second].label + ") failed; see " +
+                 (p.out / (RunDir(it->second) + ".log")).string());
     }
     running.erase(it);
-    progress.Update("sweep " + sweep.name + ": " + std::to_string(done + skipped) + " done, " + std::to_string(failed) +
-                        " failed, " + std::to_string(running.size()) + " running, " +
-                        std::to_string(todo.size() - next) + " waiting",
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, running.size(), p.todo.size() - next,
+                                 elapsed, done + failed),
                     true);
   }
   progress.Finish();
-  std::cout << out.string() << std::endl;
-  LogInfo(std::to_string(done + skipped) + " of " + std::to_string(sweep.runs.size()) + " runs completed, " +
+  std::cout << p.out.string() << std::endl;
+  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
           std::to_string(failed) + " failed");
   return failed == 0 ? 0 : 1;
 }
 
-std::string Fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
+// ---------------------------------------------------------------------------------------- Slurm
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
-int RunReport(const std::string& sweep_dir) {
-  const fs::path dir(sweep_dir);
-  const json manifest = json::parse(ReadFile(dir / "sweep.json"));
-  struct Group {
-    std::vector<double> costs, evaluations, walls, performances;
-    std::set<double> max_errors;
-    int successes = 0, runs = 0;
-  };
-  std::map<std::string, Group> groups;
-  std::vector<std::string> missing;
-  for (const auto& run : manifest["runs"]) {
-    std::string label = run["label"].get<std::string>();
-    const std::size_t seed = label.find("seed=");
-    std::string key = seed == std::string::npos ? label : label.substr(0, seed);
-    while (!key.empty() && key.back() == ',') key.pop_back();
-    if (key.empty()) key = "(base)";
-    const fs::path result = dir / run["dir"].get<std::string>() / "result.json";
-    if (!fs::exists(result)) {
-      missing.push_back(run["dir"].get<std::string>() + " (" + label + ")");
-      continue;
+std::string ShellLine(const std::vector<std::string>& args) {
+  std::string line;
+  for (const std::string& s : args) line += (line.empty() ? "" : " ") + ShellQuote(s);
+  return line;
+}
+
+// "0-3,7,9-10": Slurm's array index list for the runs still to do.
+std::string IndexRanges(const std::vector<std::size_t>& todo) {
+  std::string s;
+  for (std::size_t i = 0; i < todo.size();) {
+    std::size_t j = i;
+    while (j + 1 < todo.size() && todo[j + 1] == todo[j] + 1) ++j;
+    s += (s.empty() ? "" : ",") + std::to_string(todo[i]) + (j > i ? "-" + std::to_string(todo[j]) : "");
+    i = j + 1;
+  }
+  return s;
+}
+
+std::string SbatchHeader(const SweepArgs& a, const std::string& job_name, const std::string& output) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n#SBATCH --job-name=" << job_name << "\n#SBATCH --output=" << output << "\n";
+  if (!a.partition.empty()) s << "#SBATCH --partition=" << a.partition << "\n";
+  if (!a.time.empty()) s << "#SBATCH --time=" << a.time << "\n";
+  if (!a.mem.empty()) s << "#SBATCH --mem=" << a.mem << "\n";
+  if (a.cpus_per_task > 0) s << "#SBATCH --cpus-per-task=" << a.cpus_per_task << "\n";
+  return s.str();
+}
+
+// Submits one script; returns the job id `sbatch --parsable` printed ("123" or "123;cluster").
+std::string Submit(const std::vector<std::string>& args) {
+  const auto [rc, output] = Capture(args);
+  std::string id = output.substr(0, output.find_first_of(";\n"));
+  const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
+  if (rc != 0 || !numeric) {
+    throw Error("'" + ShellLine(args) + "' failed (exit " + std::to_string(rc) + "): " + output);
+  }
+  return id;
+}
+
+// True while any of the jobs is pending or running.
+bool JobsQueued(const std::string& ids) {
+  const auto [rc, output] = Capture({"squeue", "--noheader", "--format=%i", "--jobs=" + ids});
+  if (rc != 0) {
+    // Jobs that finished long ago are purged and make squeue fail with "Invalid job id".
+    if (output.find("Invalid job id") != std::string::npos) return false;
+    throw Error("squeue failed (exit " + std::to_string(rc) + "): " + output);
+  }
+  return output.find_first_not_of(" \n") != std::string::npos;
+}
+
+int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& p) {
+  const fs::path slurm = p.out / "slurm";
+  fs::create_directories(slurm);
+  const std::string self = boost::dll::program_location().string();
+  if (p.todo.empty()) {
+    LogInfo("every run is completed; nothing to submit");
+    std::cout << p.out.string() << std::endl;
+    return 0;
+  }
+  std::string array = IndexRanges(p.todo);
+  if (a.throttle > 0) array += "%" + std::to_string(a.throttle);
+  std::ostringstream s;
+  s << SbatchHeader(a, "mops-" + p.sweep.name, (p.out / "run_%a.log").string());
+  s << "#SBATCH --array=" << array << "\n";
+  s << "# Written by `mops sweep " << a.file << " --backend slurm`: task i runs run i of the sweep into\n"
+    << "# run_i/ of this shared folder. Resubmit with the same command to redo failed or missing runs.\n";
+  s << "set -euo pipefail\n";
+  // The index comes from Slurm: a marker in the quoted command becomes the shell's expansion.
+  const std::string marker = "@MOPS_TASK@";
+  std::string command = ShellLine(RunCommand(flags, a, p, marker, (p.out / ("run_" + marker)).string()));
+  for (std::size_t at; (at = command.find(marker)) != std::string::npos;) {
+    command.replace(at, marker.size(), "'\"${SLURM_ARRAY_TASK_ID}\"'");
+  }
+  s << "exec " << command << "\n";
+  const std::string array_script = s.str();
+  WriteFileAtomic(slurm / "array.sbatch", array_script);
+  std::ostringstream r;
+  r << SbatchHeader(a, "mops-" + p.sweep.name + "-report", (p.out / "report.log").string());
+  r << "# Runs after every task of the array has ended, whatever its state (afterany).\n";
+  r << "exec " << ShellLine({self, "report", p.out.string()}) << "\n";
+  WriteFileAtomic(slurm / "report.sbatch", r.str());
+  if (a.dry_run) {
+    std::cout << (slurm / "array.sbatch").string() << "\n" << (slurm / "report.sbatch").string() << std::endl;
+    return 0;
+  }
+  const std::string array_id = Submit({"sbatch", "--parsable", (slurm / "array.sbatch").string()});
+  const std::string report_id =
+      Submit({"sbatch", "--parsable", "--dependency=afterany:" + array_id, (slurm / "report.sbatch").string()});
+  json jobs;
+  if (fs::exists(slurm / "jobs.json")) {
+    try {
+      jobs = json::parse(ReadFile(slurm / "jobs.json"));
+    } catch (const std::exception&) {
+      jobs = json::object();
     }
-    const json r = json::parse(ReadFile(result));
-    Group& g = groups[key];
-    ++g.runs;
-    if (r.value("success", false)) ++g.successes;
-    if (r.contains("best_cost") && r["best_cost"].is_number()) g.costs.push_back(r["best_cost"].get<double>());
-    if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
-      g.performances.push_back(r["normalised_performance"].get<double>());
-      if (r.contains("max_error") && r["max_error"].is_number()) g.max_errors.insert(r["max_error"].get<double>());
+  }
+  jobs["submissions"].push_back({{"array_job", array_id},
+                                 {"report_job", report_id},
+                                 {"array", array},
+                                 {"submitted", IsoTimeUtc(std::chrono::system_clock::now())}});
+  WriteFileAtomic(slurm / "jobs.json", jobs.dump(2) + "\n");
+  LogInfo("submitted " + std::to_string(p.todo.size()) + " runs as job array " + array_id + " (" + array +
+          "), report job " + report_id + " (afterany)");
+  if (!a.wait) {
+    std::cout << p.out.string() << std::endl;
+    return 0;
+  }
+  // Poll squeue ourselves: `sbatch --wait` polls slowly.
+  ProgressLine progress;
+  const Clock::time_point start = Clock::now();
+  const std::string ids = array_id + "," + report_id;
+  int done = 0, failed = 0;
+  while (true) {
+    const bool queued = JobsQueued(ids);
+    done = failed = 0;
+    for (std::size_t i : p.todo) {
+      const std::string status = RunStatus(p.out / RunDir(i));
+      done += status == "completed";
+      failed += status == "failed";
     }
-    g.evaluations.push_back(r.value("evaluations", 0.0));
-    g.walls.push_back(r.value("wall_s", 0.0));
+    const std::size_t left = p.todo.size() - static_cast<std::size_t>(done + failed);
+    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, 0, left,
+                                 std::chrono::duration<double>(Clock::now() - start).count(), done + failed));
+    if (!queued) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
-  auto stats = [](const std::vector<double>& v) {
-    double m = 0, s = 0;
-    for (double x : v) m += x;
-    m = v.empty() ? NAN : m / static_cast<double>(v.size());
-    for (double x : v) s += (x - m) * (x - m);
-    s = v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0;
-    return std::pair<double, double>{m, s};
-  };
-  std::ostringstream md, csv;
-  md << "| runs of | n | success | best cost (mean ± 1.96 std) | normalised performance (mean ± 1.96 std) | "
-        "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
-  csv << "group,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,evaluations_mean,"
-         "wall_mean\n";
-  std::set<double> all_max_errors;
-  for (const auto& [key, g] : groups) {
-    const auto [cm, cs] = stats(g.costs);
-    const auto [em, es] = stats(g.evaluations);
-    const auto [wm, ws] = stats(g.walls);
-    (void)es;
-    (void)ws;
-    // Only runs whose task defines a maximum error have a performance (a task-less bbo run has none).
-    const bool has_performance = !g.performances.empty();
-    const auto [pm, ps] = stats(g.performances);
-    all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
-    const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
-    md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(cm) << " ± "
-       << Fmt(1.96 * cs) << " | " << (has_performance ? Fmt(pm) + " ± " + Fmt(1.96 * ps) : "–") << " | " << Fmt(em)
-       << " | " << Fmt(wm) << " |\n";
-    csv << '"' << key << "\"," << g.runs << "," << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(cm) << ","
-        << Fmt(1.96 * cs) << "," << (has_performance ? Fmt(pm) : "") << "," << (has_performance ? Fmt(1.96 * ps) : "")
-        << "," << max_error << "," << Fmt(em) << "," << Fmt(wm) << "\n";
-  }
-  if (!all_max_errors.empty()) {
-    md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max error "
-          "(defined by each task plugin, MaxError()):";
-    for (double m : all_max_errors) md << " " << Fmt(m);
-    md << ".\n";
-  }
-  if (!missing.empty()) {
-    md << "\nMissing or failed runs:\n";
-    for (const std::string& m : missing) md << "- " << m << "\n";
-  }
-  WriteFileAtomic(dir / "report.md", md.str());
-  WriteFileAtomic(dir / "report.csv", csv.str());
-  std::cout << md.str();
-  return missing.empty() ? 0 : 1;
+  progress.Finish();
+  const int not_completed = static_cast<int>(p.todo.size()) - done;
+  std::cout << p.out.string() << std::endl;
+  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
+          std::to_string(not_completed) + " not; logs in " + p.out.string());
+  return not_completed == 0 ? 0 : 1;
 }
 
 }  // namespace
 
 void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   static SweepArgs args;
-  CLI::App* sweep = app.add_subcommand("sweep", "Run every run of a sweep on local processes (resumable)");
+  CLI::App* sweep = app.add_subcommand("sweep", "Run every run of a sweep on local processes or Slurm (resumable)");
   sweep->add_option("config", args.file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
   sweep->add_option("overrides", args.overrides, "key.path=value overrides for every run");
-  sweep->add_option("--jobs", args.jobs, "Runs at once (default 1)");
-  sweep->add_option("--out", args.out, "Sweep directory (default: sweeps/<name>)");
+  sweep->add_option("--out", args.out, "Sweep directory (default: sweeps/<name>); shared by every node for Slurm");
+  sweep->add_option("--backend", args.backend, "local: a process pool here; slurm: an sbatch job array")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  sweep->add_option("--jobs", args.jobs, "local: runs at once (default 1)")->check(CLI::PositiveNumber);
+  sweep->add_option("--throttle", args.throttle, "slurm: at most K array tasks at once (%K)")->check(CLI::PositiveNumber);
+  sweep->add_option("--partition", args.partition, "slurm: partition");
+  sweep->add_option("--time", args.time, "slurm: time limit per run (e.g. 00:30:00)");
+  sweep->add_option("--mem", args.mem, "slurm: memory per run (e.g. 4G)");
+  sweep->add_option("--cpus-per-task", args.cpus_per_task, "slurm: CPUs per run (its evaluation threads)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--wait", args.wait, "slurm: wait for the jobs to end, showing progress");
+  sweep->add_flag("--dry-run", args.dry_run, "slurm: write the sbatch scripts, do not submit");
   sweep->callback([&flags, exit_code] {
     SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
     try {
-      *exit_code = RunSweep(flags, args);
+      if (args.backend == "local" && (args.throttle || args.wait || args.dry_run || !args.partition.empty() ||
+                                      !args.time.empty() || !args.mem.empty() || args.cpus_per_task)) {
+        throw Error("--throttle, --partition, --time, --mem, --cpus-per-task, --wait and --dry-run need --backend slurm");
+      }
+      if (args.backend == "slurm" && args.jobs) throw Error("--jobs is for --backend local; use --throttle for slurm");
+      const PreparedSweep prepared = Prepare(flags, args);
+      *exit_code = args.backend == "slurm" ? SubmitSlurm(flags, args, prepared) : RunLocal(flags, args, prepared);
     } catch (const ConfigError& e) {
       std::cerr << "error: invalid configuration\n" << e.what() << "\n";
       *exit_code = 2;
@@ -253,7 +415,7 @@ void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
     }
   });
   static std::string report_dir;
-  CLI::App* report = app.add_subcommand("report", "Aggregate a sweep's runs into report.md and report.csv");
+  CLI::App* report = app.add_subcommand("report", "Aggregate a sweep's runs into report.md, report.csv and figures/");
   report->add_option("sweep_dir", report_dir, "The directory `mops sweep` printed")->required()->check(CLI::ExistingDirectory);
   report->callback([exit_code] {
     try {

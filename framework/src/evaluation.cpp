@@ -3,8 +3,11 @@
 #include <boost/asio/post.hpp>
 #include <boost/asio/thread_pool.hpp>
 
+#include <sched.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <latch>
 #include <thread>
 
@@ -39,6 +42,19 @@ EvaluationRecord EvaluateOne(const std::vector<double>& x, std::int64_t index, c
   return r;
 }
 
+// Threads when the config says 0: the CPUs Slurm gave this task, else the CPUs this process may
+// run on (affinity, which containers and `taskset` narrow), else the machine's.
+int DefaultWorkers() {
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+    const int n = std::atoi(slurm);
+    if (n > 0) return n;
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 }  // namespace
 
 struct ParallelEvaluator::Pool {
@@ -48,7 +64,7 @@ struct ParallelEvaluator::Pool {
 };
 
 ParallelEvaluator::ParallelEvaluator(int workers)
-    : workers_(workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))) {
+    : workers_(workers > 0 ? workers : DefaultWorkers()) {
   if (workers_ > 1) pool_ = std::make_unique<Pool>(workers_);
 }
 

@@ -244,7 +244,7 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
   }
   if (IsSweepFile(experiment)) {
     throw ConfigError(experiment.FindEntry("base")->key_location,
-                      "this is a sweep file (it has 'base'); run it with 'mops sweep', or validate it with 'mops validate'");
+                      "this is a sweep file (it has 'base'); run it with 'mops sweep', one of its runs with 'mops run <file> --sweep-index N', or validate it with 'mops validate'");
   }
   const std::vector<fs::path> roots = ConfigRoots(file);
   std::vector<Diagnostic> problems;
@@ -358,10 +358,13 @@ void BenchmarkSettings::Declare(OptionsDeclaration<BenchmarkSettings>& d) {
 
 void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
   d.Add("budget", &RunSettings::budget, "Evaluations per optimisation.").InRange(1, 1e12);
-  d.Add("workers", &RunSettings::workers, "Evaluation threads (0: one per core).").InRange(0, 4096);
+  d.Add("workers", &RunSettings::workers, "Evaluation threads (0: one per CPU of this process or Slurm task).").InRange(0, 4096);
   d.Add("penalty", &RunSettings::penalty, "Cost given to an evaluation that fails (exception or NaN).");
   d.Add("max_feedbacks", &RunSettings::max_feedbacks, "LLM attempts after the first (mops, proc3s).").InRange(0, 100);
   d.Add("target", &RunSettings::target, "Success threshold of a run (null: the task's own target).");
+  d.Add("stop_at_target", &RunSettings::stop_at_target,
+        "Stop an optimisation once it reaches the target; false spends the whole budget (optimiser ablations). "
+        "The feedback loop stops at success either way.");
   d.Add("program_cpu_s", &RunSettings::program_cpu_s, "CPU-time limit of one call into the LLM's program.").Above(0);
   d.Add("program_memory_mb", &RunSettings::program_memory_mb, "Memory limit of the LLM's program.").InRange(64, 1 << 20);
 }
@@ -507,7 +510,7 @@ Sweep LoadSweep(const fs::path& file) {
   if (!root.IsMap()) throw ConfigError(SourceLocation{file.string(), 1, 1}, "a sweep file must be a map");
   std::vector<Diagnostic> problems;
   const SweepSpec spec =
-      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes"});
+      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes", "groups", "overrides"});
   Sweep sweep;
   sweep.file = file;
   sweep.name = spec.name.empty() ? file.stem().string() : spec.name;
@@ -517,40 +520,117 @@ Sweep LoadSweep(const fs::path& file) {
     throw ConfigError(root.Find("base")->location(), "base experiment '" + spec.base + "' not found (resolved to " +
                                                          sweep.base.string() + ")");
   }
+  // One axis: a list of values, each a list of overrides applied together. A plain axis sets one
+  // key per value; a group (under `groups:`) sets several keys per value.
   struct Axis {
-    std::vector<std::string> path;
-    std::vector<ConfigNode> values;
+    std::string name;
+    std::vector<std::vector<Override>> values;
+    std::vector<std::string> labels;
     SourceLocation where;
   };
   std::vector<Axis> axes;
+  auto key_path = [&](const std::string& key, const SourceLocation& where, const std::string& what) {
+    std::vector<std::string> path = SplitPath(key);
+    bool ok = true;
+    for (const std::string& s : path) ok &= ValidKeySegment(s);
+    if (!ok) {
+      problems.push_back(Diagnostic{where, what + " '" + key + "' is not a valid key path (a.b.c)"});
+      path.clear();
+    }
+    return path;
+  };
+  std::vector<Override> fixed;  // `overrides:` applies to every run and is not part of the labels
+  if (const ConfigNode::Entry* fixed_entry = root.FindEntry("overrides")) {
+    if (!fixed_entry->value.IsMap()) {
+      throw ConfigError(fixed_entry->value.location(), "'overrides' must be a map of key path: value for every run");
+    }
+    for (const ConfigNode::Entry& e : fixed_entry->value.entries()) {
+      std::vector<std::string> path = key_path(e.key, e.key_location, "override");
+      if (!path.empty()) fixed.push_back(Override{path, e.value, OverrideText(path, e.value), e.value.location()});
+    }
+  }
+  if (const ConfigNode::Entry* groups_entry = root.FindEntry("groups")) {
+    if (!groups_entry->value.IsMap()) {
+      throw ConfigError(groups_entry->value.location(),
+                        "'groups' must be a map from a group name to a list of maps of key path: value");
+    }
+    for (const ConfigNode::Entry& g : groups_entry->value.entries()) {
+      Axis axis;
+      axis.name = g.key;
+      axis.where = g.key_location;
+      if (!g.value.IsSequence() || g.value.items().empty()) {
+        problems.push_back(Diagnostic{g.value.location(), "group '" + g.key + "' must be a non-empty list of maps"});
+        continue;
+      }
+      for (const ConfigNode& item : g.value.items()) {
+        if (!item.IsMap() || item.entries().empty()) {
+          problems.push_back(Diagnostic{item.location(), "each value of group '" + g.key +
+                                                             "' must be a non-empty map of key path: value"});
+          continue;
+        }
+        std::vector<Override> set;
+        std::string choices, all;
+        for (const ConfigNode::Entry& e : item.entries()) {
+          std::vector<std::string> path = key_path(e.key, e.key_location, "key");
+          if (path.empty()) continue;
+          Override o{path, e.value, OverrideText(path, e.value), e.value.location()};
+          // A run is named by the group's choices: its one-segment keys (method=mops, optimizer=cmaes)
+          // and plugin picks (task.plugin: star names it task=star); other nested keys
+          // (llm.options.transcript=...) ride along unnamed.
+          if (path.size() == 1) {
+            choices += (choices.empty() ? "" : ",") + o.text;
+          } else if (path.size() == 2 && path[1] == "plugin" && e.value.IsScalar()) {
+            choices += (choices.empty() ? "" : ",") + path[0] + "=" + e.value.scalar();
+          }
+          all += (all.empty() ? "" : ",") + o.text;
+          set.push_back(std::move(o));
+        }
+        axis.values.push_back(std::move(set));
+        axis.labels.push_back(choices.empty() ? all : choices);
+      }
+      axes.push_back(std::move(axis));
+    }
+  }
   if (const ConfigNode::Entry* axes_entry = root.FindEntry("axes")) {
     if (!axes_entry->value.IsMap()) {
       throw ConfigError(axes_entry->value.location(), "'axes' must be a map from key path to a list of values");
     }
     for (const ConfigNode::Entry& e : axes_entry->value.entries()) {
       Axis axis;
-      axis.path = SplitPath(e.key);
+      axis.name = e.key;
       axis.where = e.key_location;
-      bool ok = true;
-      for (const std::string& s : axis.path) ok &= ValidKeySegment(s);
-      if (!ok) {
-        problems.push_back(Diagnostic{e.key_location, "axis '" + e.key + "' is not a valid key path (a.b.c)"});
-        continue;
-      }
+      const std::vector<std::string> path = key_path(e.key, e.key_location, "axis");
+      if (path.empty()) continue;
       if (!e.value.IsSequence() || e.value.items().empty()) {
         problems.push_back(Diagnostic{e.value.location(), "axis '" + e.key + "' must be a non-empty list of values"});
         continue;
       }
-      axis.values = e.value.items();
+      for (const ConfigNode& value : e.value.items()) {
+        Override o{path, value, OverrideText(path, value), value.location()};
+        axis.labels.push_back(o.text);
+        axis.values.push_back({std::move(o)});
+      }
       axes.push_back(std::move(axis));
+    }
+  }
+  for (const Axis& a : axes) {  // runs are grouped by label in reports: two values must not share one
+    for (std::size_t i = 0; i < a.labels.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (a.labels[i] == a.labels[j]) {
+          problems.push_back(Diagnostic{a.values[i].empty() ? a.where : a.values[i].front().where,
+                                        "values " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " of '" +
+                                            a.name + "' have the same label '" + a.labels[i] +
+                                            "'; give each a different one-segment key (e.g. task: star)"});
+        }
+      }
     }
   }
   if (sweep.mode == "zip" && !axes.empty()) {
     for (const Axis& a : axes) {
       if (a.values.size() != axes.front().values.size()) {
-        problems.push_back(Diagnostic{a.where, "mode zip needs axes of equal length: '" + JoinPath(a.path) + "' has " +
+        problems.push_back(Diagnostic{a.where, "mode zip needs axes of equal length: '" + a.name + "' has " +
                                                    std::to_string(a.values.size()) + " values, '" +
-                                                   JoinPath(axes.front().path) + "' has " +
+                                                   axes.front().name + "' has " +
                                                    std::to_string(axes.front().values.size())});
       }
     }
@@ -591,11 +671,10 @@ Sweep LoadSweep(const fs::path& file) {
     for (std::size_t s = 0; s < seeds.size(); ++s) {
       SweepRun run;
       run.index = index++;
+      run.overrides = fixed;
       for (std::size_t a = 0; a < axes.size(); ++a) {
-        const ConfigNode& value = axes[a].values[combo[a]];
-        Override o{axes[a].path, value, OverrideText(axes[a].path, value), value.location()};
-        run.label += (run.label.empty() ? "" : ",") + o.text;
-        run.overrides.push_back(std::move(o));
+        run.label += (run.label.empty() ? "" : ",") + axes[a].labels[combo[a]];
+        for (const Override& o : axes[a].values[combo[a]]) run.overrides.push_back(o);
       }
       if (seeds[s]) {
         const ConfigNode& seed_node = seeds_node->items()[s];

@@ -216,7 +216,7 @@ RunOutcome RunMetaLoop(const Experiment& experiment, const PluginRegistry& regis
       problem.lower = params.lower;
       problem.upper = params.upper;
       problem.budget = s.run.budget;
-      problem.target = target;
+      if (s.run.stop_at_target) problem.target = target;
       const MinimizeResult r = Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), objective, evaluator,
                                         s.run.penalty, [&](const std::vector<EvaluationRecord>& batch, const Optimizer& o) {
                                           write_rows(batch);

@@ -17,7 +17,11 @@ namespace {
 struct ReplayOptions {
   std::filesystem::path transcript;
   std::string match = "sequence";
+  int start = 0;
   static void Declare(OptionsDeclaration<ReplayOptions>& d) {
+    d.Add("start", &ReplayOptions::start,
+          "The first request gets this reply (from 0); e.g. 1 fixes the plan at a transcript's corrected program.")
+        .AtLeast(0);
     d.Add("transcript", &ReplayOptions::transcript,
           "A run's transcript.jsonl or a YAML file with a 'replies' list (relative to the config file).")
         .Required();
@@ -59,6 +63,11 @@ class Replay final : public LlmBackend {
         entries_.push_back(std::move(e));
       }
     }
+    if (static_cast<std::size_t>(options.start) >= entries_.size()) {
+      throw Error("replay: start " + std::to_string(options.start) + " is past the last reply of " +
+                  options.transcript.string() + " (" + std::to_string(entries_.size()) + " replies, from 0)");
+    }
+    next_ = static_cast<std::size_t>(options.start);
   }
 
  protected:
@@ -68,7 +77,7 @@ class Replay final : public LlmBackend {
     if (k >= entries_.size()) {
       reply->status = LlmStatus::kNotRecorded;
       reply->error = "replay: " + options_.transcript.string() + " records " + std::to_string(entries_.size()) +
-                     " replies, and this is request " + std::to_string(k + 1) + " (its last message: '" +
+                     " replies, and this is request " + std::to_string(k + 1 - static_cast<std::size_t>(options_.start)) + " (its last message: '" +
                      Shorten(conversation.back().content) + "')";
       return;
     }

@@ -226,6 +226,11 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
   std::ifstream csv(dir.path() / "report.csv");
   const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(",0.7,0.2772,100,20,2"), std::string::npos) << text;
+  // The bar chart of normalised performance, as PNG and SVG, with the script that redraws it.
+  for (const char* f : {"performance.png", "performance.svg", "performance.gp", "performance.dat"}) {
+    EXPECT_GT(fs::file_size(dir.path() / "figures" / f), 40u) << f;
+  }
+  EXPECT_NE(r.out.find("figures/performance.png"), std::string::npos) << r.out;
 }
 
 TEST(CliSweep, RunsEveryRunResumesAndReports) {
@@ -255,6 +260,25 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   EXPECT_NE(r.out.find("| optimizer=cmaes | 2 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| optimizer=random_search | 2 |"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir.path() / "sweep" / "report.csv"));
+  // Cost over evaluations: median and band per optimiser, from each run's evaluations.csv.
+  EXPECT_GT(fs::file_size(dir.path() / "sweep" / "figures" / "cost_all.png"), 100u);
+  EXPECT_GT(fs::file_size(dir.path() / "sweep" / "figures" / "cost_all.svg"), 100u);
+  std::ifstream curve(dir.path() / "sweep" / "figures" / "cost_all_0.dat");
+  std::string line;
+  int points = 0;
+  while (std::getline(curve, line)) points += line[0] != '#';
+  EXPECT_EQ(points, 60);  // the budget: one point per evaluation
+
+  // One run of the sweep by index, as a Slurm array task runs it.
+  r = testing::RunCli({"--quiet", "run", sweep.string(), "--sweep-index", "3", "--out", (dir.path() / "one").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json one = nlohmann::json::parse(ReadFile(dir.path() / "one" / "run.json"));
+  EXPECT_EQ(one.dump().find("random_search") != std::string::npos, true) << one.dump();
+  r = testing::RunCli({"run", sweep.string(), "--sweep-index", "4"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--sweep-index 4 is out of range: sweep 's' (" + sweep.string() + ") has 4 runs, 0 to 3"),
+            std::string::npos)
+      << r.err;
   // A bad axis value fails before any run.
   const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  run.budget: [10, -1]\n");
   r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});

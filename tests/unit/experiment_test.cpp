@@ -170,6 +170,49 @@ TEST_F(SweepTest, CrossAndZipExpansion) {
   EXPECT_THROW(LoadSweep(bad_zip), ConfigError);
 }
 
+// Groups set several keys per value (crossed with the axes, named by their choices); `overrides`
+// apply to every run without naming it.
+TEST_F(SweepTest, GroupsAndFixedOverrides) {
+  const auto sweep_file = dir_.Write("configs/sweeps/g.yaml",
+                                     "base: ../experiments/e.yaml\nseeds: [7]\n"
+                                     "overrides: {benchmark.x0: 0.5}\n"
+                                     "groups:\n  problem:\n"
+                                     "    - {benchmark.function: sphere, benchmark.dimension: 2}\n"
+                                     "    - {benchmark.function: rosenbrock, benchmark.dimension: 4}\n"
+                                     "  pick:\n    - {optimizer: cmaes, optimizer.options.sigma0: 0.1}\n"
+                                     "    - {optimizer.plugin: random_search}\n"
+                                     "axes:\n  run.budget: [10, 20]\n");
+  const Sweep s = LoadSweep(sweep_file);
+  ASSERT_EQ(s.runs.size(), 8u);
+  // No one-segment key or plugin pick: the value is named by all its keys.
+  EXPECT_EQ(s.runs[0].label, "benchmark.function=sphere,benchmark.dimension=2,optimizer=cmaes,run.budget=10,seed=7");
+  EXPECT_EQ(s.runs[3].label,
+            "benchmark.function=sphere,benchmark.dimension=2,optimizer=random_search,run.budget=20,seed=7");
+  const std::vector<Experiment> runs = ValidateSweep(s, {}, BuiltinRegistry());
+  ASSERT_EQ(runs.size(), 8u);
+  EXPECT_EQ(runs[0].settings.benchmark.x0, 0.5);
+  EXPECT_EQ(runs[0].resolved.Find("optimizer")->Find("options")->Find("sigma0")->scalar(), "0.1");
+  EXPECT_EQ(runs[7].settings.benchmark.function, "rosenbrock");
+  EXPECT_EQ(runs[7].settings.benchmark.dimension, 4);
+  EXPECT_EQ(runs[7].Plugin(PluginKind::kOptimizer)->name, "random_search");
+  EXPECT_EQ(runs[7].settings.run.budget, 20);
+
+  const auto same = dir_.Write("configs/sweeps/same.yaml",
+                               "base: ../experiments/e.yaml\ngroups:\n  pick:\n"
+                               "    - {optimizer: cmaes, run.budget: 5}\n    - {optimizer: cmaes, run.budget: 9}\n");
+  try {
+    LoadSweep(same);
+    FAIL() << "two values with one label were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("same.yaml:5:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("values 1 and 2 of 'pick' have the same label 'optimizer=cmaes'"),
+              std::string::npos)
+        << e.what();
+  }
+  const auto not_map = dir_.Write("configs/sweeps/nm.yaml", "base: ../experiments/e.yaml\ngroups:\n  pick: [cmaes]\n");
+  EXPECT_THROW(LoadSweep(not_map), ConfigError);
+}
+
 TEST_F(SweepTest, BadAxisValueFailsBeforeAnyRunNamingTheSweepLine) {
   const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
                                      "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"

@@ -206,6 +206,20 @@ TEST(Replay, YamlRepliesAndMismatches) {
   EXPECT_EQ(replay->Complete(c).text, "second");
   EXPECT_EQ(replay->Complete(c).status, LlmStatus::kNotRecorded);
 
+  // start: the first request gets a later reply (an ablation that fixes the plan at it).
+  const std::string replies = (dir.path() / "t/replies.yaml").string();
+  const ConfigNode from_second = ParseYaml("transcript: " + replies + "\nstart: 1\n", "test");
+  PluginPtr<LlmBackend> later = BuiltinRegistry().Create<LlmBackend>("replay", &from_second, OptionsContext{});
+  EXPECT_EQ(later->Complete(c).text, "second");
+  EXPECT_EQ(later->Complete(c).status, LlmStatus::kNotRecorded);
+  const ConfigNode past = ParseYaml("transcript: " + replies + "\nstart: 2\n", "test");
+  try {
+    BuiltinRegistry().Create<LlmBackend>("replay", &past, OptionsContext{});
+    ADD_FAILURE() << "start past the last reply was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("start 2 is past the last reply"), std::string::npos) << e.what();
+  }
+
   dir.Write("t/bad.yaml", "answers: []\n");
   const ConfigNode bad = ParseYaml("transcript: " + (dir.path() / "t/bad.yaml").string() + "\n", "test");
   EXPECT_THROW(BuiltinRegistry().Create<LlmBackend>("replay", &bad, OptionsContext{}), ConfigError);

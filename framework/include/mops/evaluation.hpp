@@ -29,7 +29,8 @@ struct EvaluationRecord {
 /// A fixed pool of evaluation threads. Results never depend on the number of workers.
 class ParallelEvaluator {
  public:
-  /// `workers` = 0 means one per core; 1 evaluates on the calling thread.
+  /// `workers` = 0 means one per CPU this process has ($SLURM_CPUS_PER_TASK under Slurm, else its
+  /// CPU affinity); 1 evaluates on the calling thread.
   explicit ParallelEvaluator(int workers = 0);
   ~ParallelEvaluator();
   ParallelEvaluator(const ParallelEvaluator&) = delete;

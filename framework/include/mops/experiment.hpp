@@ -83,6 +83,7 @@ struct RunSettings {
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
   int max_feedbacks = 2;       ///< LLM attempts after the first (the paper: 2, i.e. 3 prompts)
   std::optional<double> target;  ///< success threshold (null: the task's own)
+  bool stop_at_target = true;    ///< false: every optimisation spends its whole budget
   double program_cpu_s = 2.0;    ///< CPU limit of one program call
   std::int64_t program_memory_mb = 1024;
   static void Declare(OptionsDeclaration<RunSettings>& d);
@@ -136,12 +137,21 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
 ///   base: ../experiments/bbo_rosenbrock.yaml   # relative to the sweep file
 ///   mode: cross                                # or zip
 ///   seeds: [1, 2, 3]
+///   overrides: {run.budget: 500}              # every run (not part of the labels)
+///   groups:                                    # axes whose values set several keys together
+///     task:
+///       - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
+///       - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
 ///   axes:
 ///     optimizer: [cmaes, hill_climbing]
 ///     benchmark.dimension: [10, 20]
+///
+/// Groups come first, then axes, each in file order. A group value is labelled by its choices: its
+/// one-segment keys ("method=mops") and plugin picks ("task.plugin: star" gives "task=star"), or by
+/// all its keys when it has none; labels must differ within an axis.
 struct SweepRun {
   int index = 0;
-  std::vector<Override> overrides;  ///< axis values, then seed
+  std::vector<Override> overrides;  ///< the sweep's fixed overrides, axis values, then seed
   std::string label;                ///< "optimizer=cmaes,benchmark.dimension=10,seed=1"
 };
 

@@ -1,0 +1,367 @@
+// `mops report`: a sweep's runs as a table (report.md, report.csv) and the paper's figures
+// (figures/: normalised performance per task, cost over evaluations per task), drawn by gnuplot.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "mops/error.hpp"
+#include "mops/log.hpp"
+#include "mops/run_record.hpp"
+
+namespace mops::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string Fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+std::vector<std::string> SplitLabel(const std::string& label) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(label);
+  while (std::getline(in, part, ',')) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  return parts;
+}
+
+std::string Join(const std::vector<std::string>& parts) {
+  std::string s;
+  for (const std::string& p : parts) s += (s.empty() ? "" : ",") + p;
+  return s;
+}
+
+// One CSV record split into fields ("a,\"b,c\",d" -> a | b,c | d).
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+// Best cost so far after each evaluation of a run (every attempt, in order), from evaluations.csv.
+std::vector<double> BestSoFar(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  const std::vector<std::string> header = CsvFields(line);
+  std::size_t column = header.size();
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == "cost" || header[i] == "value") column = i;
+  }
+  if (column == header.size()) return {};
+  std::vector<double> best;
+  double b = INFINITY;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = CsvFields(line);
+    if (f.size() <= column) continue;
+    const double v = std::strtod(f[column].c_str(), nullptr);
+    if (std::isfinite(v)) b = std::min(b, v);
+    best.push_back(b);
+  }
+  return best;
+}
+
+struct Stats {
+  double mean = NAN, std = 0;
+};
+
+Stats MeanStd(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double q = 0;
+  for (double x : v) q += (x - m) * (x - m);
+  s.mean = m;
+  s.std = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0;
+  return s;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+struct Group {
+  std::string task;    // the runs' task ("" for a task-less run, e.g. method bbo)
+  std::string series;  // the label without the seed and the task: what the group compares
+  std::vector<double> costs, evaluations, walls, performances;
+  std::vector<std::vector<double>> curves;  // best so far per run
+  std::set<double> max_errors;
+  int successes = 0, runs = 0;
+};
+
+std::string GnuplotString(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+// Runs a gnuplot script in `dir` (so that it and its data stay together and relocatable); the
+// script draws `stem`.png and `stem`.svg. Returns false when gnuplot fails or is missing.
+bool Gnuplot(const fs::path& dir, const std::string& stem, const std::string& plot) {
+  std::ostringstream g;
+  g << "# Drawn by `mops report`; rerun with: gnuplot " << stem << ".gp\n";
+  g << "set termoption noenhanced\n";
+  g << plot;
+  g << "set terminal pngcairo size 960,540 noenhanced\nset output '" << stem << ".png'\nreplot\n";
+  g << "set terminal svg size 960,540 dynamic noenhanced\nset output '" << stem << ".svg'\nreplot\nunset output\n";
+  WriteFileAtomic(dir / (stem + ".gp"), g.str());
+  const std::string command = "cd '" + dir.string() + "' && gnuplot '" + stem + ".gp' > '" + stem + ".log' 2>&1";
+  const int rc = std::system(command.c_str());
+  if (rc != 0) {
+    LogWarning("gnuplot failed on " + (dir / (stem + ".gp")).string() + "; see " + (dir / (stem + ".log")).string());
+    return false;
+  }
+  fs::remove(dir / (stem + ".log"));
+  return true;
+}
+
+// The paper's bar chart: normalised performance per task, one bar per compared setting, ±1.96 std.
+bool PerformanceFigure(const fs::path& dir, const std::vector<std::string>& tasks,
+                       const std::vector<std::string>& series, const std::map<std::string, Group>& groups) {
+  std::ostringstream d;
+  d << "# task";
+  for (const std::string& s : series) d << " \"" << s << "\" ci";
+  d << "\n";
+  for (const std::string& t : tasks) {
+    d << GnuplotString(t.empty() ? "(no task)" : t);
+    for (const std::string& s : series) {
+      const auto it = std::find_if(groups.begin(), groups.end(),
+                                   [&](const auto& g) { return g.second.task == t && g.second.series == s; });
+      if (it == groups.end() || it->second.performances.empty()) {
+        d << " NaN NaN";
+      } else {
+        const Stats st = MeanStd(it->second.performances);
+        d << " " << st.mean << " " << 1.96 * st.std;
+      }
+    }
+    d << "\n";
+  }
+  WriteFileAtomic(dir / "performance.dat", d.str());
+  std::ostringstream p;
+  p << "set title 'normalised performance (mean, error bars 1.96 std over seeds)'\n";
+  p << "set ylabel '1 - log(1 + cost) / log(1 + max error)'\nset yrange [0:1.05]\nset grid ytics\n";
+  p << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n";
+  p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset key outside right top\n";
+  p << "plot ";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    p << (i ? ", " : "") << "'performance.dat' using " << 2 + 2 * i << ":" << 3 + 2 * i
+      << (i == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(series[i].empty() ? "(all)" : series[i]);
+  }
+  p << "\n";
+  return Gnuplot(dir, "performance", p.str());
+}
+
+// Best cost over evaluations for one task: median over seeds, band from the 25th to the 75th
+// percentile. A run that stopped early (it reached its target) keeps its last best.
+bool CostFigure(const fs::path& dir, const std::string& stem, const std::string& task,
+                const std::vector<const Group*>& groups) {
+  std::ostringstream plot;
+  bool any = false, positive = true;
+  double lo = INFINITY, hi = 0;
+  std::ostringstream p;
+  std::size_t k = 0;
+  for (const Group* g : groups) {
+    std::size_t length = 0;
+    for (const auto& c : g->curves) length = std::max(length, c.size());
+    if (length == 0) continue;
+    const std::string data = stem + "_" + std::to_string(k) + ".dat";
+    std::ostringstream d;
+    d << "# evaluation median q25 q75 (" << g->series << ")\n";
+    for (std::size_t i = 0; i < length; ++i) {
+      std::vector<double> at;
+      for (const auto& c : g->curves) {
+        if (!c.empty()) at.push_back(c[std::min(i, c.size() - 1)]);
+      }
+      std::vector<double> finite;
+      for (double v : at) {
+        if (std::isfinite(v)) finite.push_back(v);
+      }
+      if (finite.empty()) continue;
+      const double med = Quantile(finite, 0.5), q25 = Quantile(finite, 0.25), q75 = Quantile(finite, 0.75);
+      d << i + 1 << " " << med << " " << q25 << " " << q75 << "\n";
+      positive &= q25 > 0;
+      lo = std::min(lo, q25);
+      hi = std::max(hi, q75);
+    }
+    WriteFileAtomic(dir / data, d.str());
+    const std::string title = g->series.empty() ? "(all)" : g->series;
+    p << (any ? ", " : "") << "'" << data << "' using 1:3:4 with filledcurves fs transparent solid 0.2 lc " << k + 1
+      << " notitle, '" << data << "' using 1:2 with lines lw 2 lc " << k + 1 << " title " << GnuplotString(title);
+    any = true;
+    ++k;
+  }
+  if (!any) return false;
+  plot << "set title " << GnuplotString("best cost over evaluations" + (task.empty() ? "" : ": " + task) +
+                                        " (median over seeds, band 25th-75th percentile)")
+       << "\n";
+  plot << "set xlabel 'evaluation'\nset ylabel 'best cost so far'\nset grid\nset key top right\n";
+  if (positive && hi / lo > 100) plot << "set logscale y\n";
+  plot << "plot " << p.str() << "\n";
+  return Gnuplot(dir, stem, plot.str());
+}
+
+std::string FileStem(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out.empty() ? "all" : out;
+}
+
+}  // namespace
+
+int RunReport(const std::string& sweep_dir) {
+  const fs::path dir(sweep_dir);
+  if (!fs::exists(dir / "sweep.json")) {
+    throw Error(dir.string() + " is not a sweep directory (no sweep.json); give the directory `mops sweep` printed");
+  }
+  const json manifest = json::parse(ReadFile(dir / "sweep.json"));
+  std::map<std::string, Group> groups;
+  std::vector<std::string> missing;
+  std::vector<std::string> tasks, series;  // in first-seen order
+  for (const auto& run : manifest["runs"]) {
+    const std::string label = run["label"].get<std::string>();
+    std::vector<std::string> parts;
+    for (const std::string& p : SplitLabel(label)) {
+      if (p.rfind("seed=", 0) != 0) parts.push_back(p);
+    }
+    const std::string key = parts.empty() ? "(base)" : Join(parts);
+    const fs::path run_dir = dir / run["dir"].get<std::string>();
+    const fs::path result = run_dir / "result.json";
+    if (!fs::exists(result)) {
+      std::string status = "missing";
+      if (fs::exists(run_dir / "run.json")) {
+        try {
+          status = json::parse(ReadFile(run_dir / "run.json")).value("status", "unknown");
+        } catch (const std::exception&) {
+          status = "unreadable run.json";
+        }
+      }
+      missing.push_back(run["dir"].get<std::string>() + " (" + label + "): " + status);
+      continue;
+    }
+    const json r = json::parse(ReadFile(result));
+    Group& g = groups[key];
+    if (g.runs == 0) {
+      g.task = r.value("task", std::string());
+      std::vector<std::string> rest;
+      for (const std::string& p : parts) {
+        if (p.rfind("task=", 0) != 0) rest.push_back(p);
+      }
+      g.series = Join(rest);
+      if (std::find(tasks.begin(), tasks.end(), g.task) == tasks.end()) tasks.push_back(g.task);
+      if (std::find(series.begin(), series.end(), g.series) == series.end()) series.push_back(g.series);
+    }
+    ++g.runs;
+    if (r.value("success", false)) ++g.successes;
+    if (r.contains("best_cost") && r["best_cost"].is_number()) g.costs.push_back(r["best_cost"].get<double>());
+    if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
+      g.performances.push_back(r["normalised_performance"].get<double>());
+      if (r.contains("max_error") && r["max_error"].is_number()) g.max_errors.insert(r["max_error"].get<double>());
+    }
+    g.evaluations.push_back(r.value("evaluations", 0.0));
+    g.walls.push_back(r.value("wall_s", 0.0));
+    g.curves.push_back(BestSoFar(run_dir / "evaluations.csv"));
+  }
+
+  std::ostringstream md, csv;
+  md << "| runs of | n | success | best cost (mean ± 1.96 std) | normalised performance (mean ± 1.96 std) | "
+        "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
+  csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
+         "evaluations_mean,wall_mean\n";
+  std::set<double> all_max_errors;
+  for (const auto& [key, g] : groups) {
+    const Stats c = MeanStd(g.costs), e = MeanStd(g.evaluations), w = MeanStd(g.walls);
+    // Only runs whose task defines a maximum error have a performance (a task-less bbo run has none).
+    const bool has_performance = !g.performances.empty();
+    const Stats p = MeanStd(g.performances);
+    all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
+    const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
+    md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean) << " ± "
+       << Fmt(1.96 * c.std) << " | " << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | "
+       << Fmt(e.mean) << " | " << Fmt(w.mean) << " |\n";
+    csv << '"' << key << "\",\"" << g.task << "\",\"" << g.series << "\"," << g.runs << ","
+        << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std) << ","
+        << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "") << ","
+        << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "\n";
+  }
+  if (!all_max_errors.empty()) {
+    md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max error "
+          "(defined by each task plugin, MaxError()):";
+    for (double m : all_max_errors) md << " " << Fmt(m);
+    md << ".\n";
+  }
+
+  // Figures: skipped (with a warning) where gnuplot is missing, never a reason to lose the table.
+  std::vector<std::string> figures;
+  if (!groups.empty()) {
+    const fs::path fig = dir / "figures";
+    fs::create_directories(fig);
+    const bool any_performance = std::any_of(groups.begin(), groups.end(),
+                                             [](const auto& g) { return !g.second.performances.empty(); });
+    if (any_performance && PerformanceFigure(fig, tasks, series, groups)) figures.push_back("figures/performance");
+    for (const std::string& t : tasks) {
+      std::vector<const Group*> of_task;
+      for (const std::string& s : series) {
+        for (const auto& [key, g] : groups) {
+          if (g.task == t && g.series == s) of_task.push_back(&g);
+        }
+      }
+      const std::string stem = "cost_" + FileStem(t);
+      if (CostFigure(fig, stem, t, of_task)) figures.push_back("figures/" + stem);
+    }
+  }
+  if (!figures.empty()) {
+    md << "\nFigures (PNG and SVG; the .gp scripts and .dat data beside them redraw them):";
+    for (const std::string& f : figures) md << " " << f << ".png";
+    md << "\n";
+  }
+  if (!missing.empty()) {
+    md << "\nMissing or failed runs (" << missing.size() << "):\n";
+    for (const std::string& m : missing) md << "- " << m << "\n";
+  }
+  WriteFileAtomic(dir / "report.md", md.str());
+  WriteFileAtomic(dir / "report.csv", csv.str());
+  std::cout << md.str();
+  return missing.empty() ? 0 : 1;
+}
+
+}  // namespace mops::cli
