@@ -107,9 +107,20 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
 }
 
 // The command one run of the sweep is: `mops run <sweep> --sweep-index i [overrides] --out <dir>`.
+// This mops. When it was rebuilt during the sweep, /proc/self/exe reads "<path> (deleted)": the runs
+// still to start use the new binary at that path (run.json records which plugins each run used).
+std::string Self() {
+  std::string self = boost::dll::program_location().string();
+  const std::string deleted = " (deleted)";
+  if (self.size() > deleted.size() && self.compare(self.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    self.resize(self.size() - deleted.size());
+  }
+  return self;
+}
+
 std::vector<std::string> RunCommand(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& p,
                                     const std::string& index, const std::string& dir) {
-  std::vector<std::string> args = {boost::dll::program_location().string(), "--quiet"};
+  std::vector<std::string> args = {Self(), "--quiet"};
   for (const std::string& d : flags.plugin_dirs) {
     args.push_back("--plugin-path");
     args.push_back(fs::absolute(d).string());
@@ -203,12 +214,20 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
   int done = 0, failed = 0;
   ProgressLine progress;
   const Clock::time_point start = Clock::now();
+  std::string spawn_error;  // once a run cannot start, none does; the running ones are waited for
   while (next < p.todo.size() || !running.empty()) {
-    while (next < p.todo.size() && static_cast<int>(running.size()) < jobs) {
-      const std::size_t i = p.todo[next++];
-      running[Spawn(RunCommand(flags, a, p, std::to_string(i), (p.out / RunDir(i)).string()),
-                    (p.out / (RunDir(i) + ".log")).string())] = i;
+    while (spawn_error.empty() && next < p.todo.size() && static_cast<int>(running.size()) < jobs) {
+      const std::size_t i = p.todo[next];
+      try {
+        running[Spawn(RunCommand(flags, a, p, std::to_string(i), (p.out / RunDir(i)).string()),
+                      (p.out / (RunDir(i) + ".log")).string())] = i;
+        ++next;
+      } catch (const std::exception& e) {
+        spawn_error = "run " + std::to_string(i) + " could not start: " + e.what();
+        LogError(spawn_error + "; waiting for the " + std::to_string(running.size()) + " running runs");
+      }
     }
+    if (running.empty()) break;
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) break;
@@ -231,7 +250,9 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
   progress.Finish();
   std::cout << p.out.string() << std::endl;
   LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
-          std::to_string(failed) + " failed");
+          std::to_string(failed) + " failed" +
+          (spawn_error.empty() ? std::string() : ", " + std::to_string(p.todo.size() - next) + " not started"));
+  if (!spawn_error.empty()) throw Error(spawn_error + " (completed runs are kept; run the sweep again to resume)");
   return failed == 0 ? 0 : 1;
 }
 
@@ -296,7 +317,7 @@ bool JobsQueued(const std::string& ids) {
 int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& p) {
   const fs::path slurm = p.out / "slurm";
   fs::create_directories(slurm);
-  const std::string self = boost::dll::program_location().string();
+  const std::string self = Self();
   if (p.todo.empty()) {
     LogInfo("every run is completed; nothing to submit");
     std::cout << p.out.string() << std::endl;

@@ -3,7 +3,9 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "mops/error.hpp"
@@ -178,6 +180,8 @@ RobotModel RobotModel::FromUrdf(std::string_view xml, const std::string& source)
 }
 
 void RobotModel::Finish() {
+  static std::atomic<unsigned long long> revisions{0};
+  revision_ = ++revisions;
   dof_joints_.clear();
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     RobotJoint& joint = joints_[j];
@@ -194,6 +198,23 @@ void RobotModel::Finish() {
     }
     std::reverse(chain.begin(), chain.end());
     chains_[l] = chain;
+  }
+  // Each chain is a moving prefix (through its last joint that q moves) and a constant tail (fixed
+  // and frozen joints): links that share the prefix (hand, flange, tool frame) share its cache entry.
+  static const double zeros[64] = {};
+  moving_prefix_.assign(links_.size(), 0);
+  tails_.assign(links_.size(), Pose{});
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    const std::vector<int>& chain = chains_[l];
+    std::size_t prefix = 0;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      const RobotJoint& j = joints_[chain[k]];
+      if (j.dof >= 0 || (j.mimic >= 0 && joints_[j.mimic].dof >= 0)) prefix = k + 1;
+    }
+    moving_prefix_[l] = static_cast<int>(prefix);
+    Pose tail;
+    for (std::size_t k = prefix; k < chain.size(); ++k) tail = tail * JointTransform(joints_[chain[k]], zeros);
+    tails_[l] = tail;
   }
 }
 
@@ -250,12 +271,58 @@ void RobotModel::LinkPoses(const double* q, std::vector<Pose>* poses) const {
   for (std::size_t l = 0; l < links_.size(); ++l) (*poses)[l] = LinkPose(q, static_cast<int>(l));
 }
 
+namespace {
+
+// The last chains computed on this thread, keyed by model revision, link and the exact joint values.
+struct ChainCache {
+  struct Entry {
+    unsigned long long revision = 0;
+    int link = -1;
+    double q[32];
+    LinkChain chain;
+  };
+  Entry entries[4];
+  int next = 0;
+};
+
+}  // namespace
+
 void RobotModel::Chain(const double* q, int link, LinkChain* chain) const {
+  // The cache holds moving prefixes, keyed by the prefix's last joint (-1: none moves).
+  thread_local ChainCache cache;
+  const int prefix = moving_prefix_[link];
+  const int key = prefix > 0 ? chains_[link][prefix - 1] : -1;
+  const int n = dofs();
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(n);
+  const ChainCache::Entry* hit = nullptr;
+  if (n <= 32) {
+    for (const ChainCache::Entry& e : cache.entries) {
+      if (e.revision == revision_ && e.link == key && std::memcmp(e.q, q, bytes) == 0) hit = &e;
+    }
+  }
+  if (hit == nullptr) {
+    ChainCache::Entry& e = cache.entries[cache.next];
+    cache.next = (cache.next + 1) % 4;
+    ComputeChain(q, link, &e.chain);
+    e.revision = n <= 32 ? revision_ : 0;
+    e.link = key;
+    if (n <= 32) std::memcpy(e.q, q, bytes);
+    hit = &e;
+  }
+  chain->pose = hit->chain.pose * tails_[link];
+  chain->count = hit->chain.count;
+  chain->dofs = hit->chain.dofs;
+  std::copy(hit->chain.axes, hit->chain.axes + hit->chain.count, chain->axes);
+}
+
+// The moving prefix of `link`'s chain: its pose and the world axes of its joints.
+void RobotModel::ComputeChain(const double* q, int link, LinkChain* chain) const {
   Pose pose;
   chain->count = 0;
   chain->dofs = dofs();
-  for (int j : chains_[link]) {
-    const RobotJoint& joint = joints_[j];
+  const std::vector<int>& joints = chains_[link];
+  for (int k = 0; k < moving_prefix_[link]; ++k) {
+    const RobotJoint& joint = joints_[joints[k]];
     const Pose before = pose * joint.origin;
     pose = pose * JointTransform(joint, q);
     int dof = joint.dof;

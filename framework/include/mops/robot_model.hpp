@@ -127,6 +127,8 @@ class RobotModel {
   void LinkPoses(const double* q, std::vector<Pose>* poses) const;
 
   /// The chain of `link` at q (its pose and moving joint axes), for several Jacobians at once.
+  /// The last few chains computed on this thread are kept: features of one time step (a position,
+  /// a distance, an axis on the same link) walk the chain once between them.
   void Chain(const double* q, int link, LinkChain* chain) const;
 
   /// Position (base frame) of `point` fixed to `link`, and its Jacobian: 3 x dofs, column-major
@@ -175,12 +177,16 @@ class RobotModel {
   }
 
   void Finish();
+  void ComputeChain(const double* q, int link, LinkChain* chain) const;
 
   std::string name_;
   std::vector<RobotLink> links_;
   std::vector<RobotJoint> joints_;
   std::vector<int> dof_joints_;
   std::vector<std::vector<int>> chains_;  // per link: joint indices from the root
+  std::vector<int> moving_prefix_;         // per link: joints of its chain through the last one q moves
+  std::vector<Pose> tails_;                // per link: the constant transform after that prefix
+  unsigned long long revision_ = 0;        // unique per kinematic structure: keys Chain()'s cache
 };
 
 }  // namespace mops
