@@ -4,8 +4,8 @@
 //   cost residuals             s P (f - y)
 //   equality h                 sqrt(mu) (h + lambda / mu)
 //   inequality g               sqrt(mu) max(0, g + kappa / mu)
-// after which lambda += mu h, kappa = max(0, kappa + mu g), and mu grows while the violation does not
-// fall fast enough. The Ceres problem is built once and reused by every outer iteration; its
+// after which lambda += mu h, kappa = max(0, kappa + mu g), and mu grows (by default after every
+// outer iteration that has not converged, as in KOMO). The Ceres problem is built once and reused by every outer iteration; its
 // residuals read the multipliers from the solve's own state, so Solve is thread-safe.
 #include <ceres/ceres.h>
 
@@ -14,6 +14,7 @@
 #include <cmath>
 #include <memory>
 
+#include "mops/log.hpp"
 #include "mops/trajectory_problem.hpp"
 #include "mops/trajectory_solver.hpp"
 
@@ -27,13 +28,15 @@ struct AulaOptions {
   double mu0 = 1000;
   double mu_factor = 10;
   double mu_max = 1e9;
+  double mu_ratio = 0.25;
+  std::string mu_schedule = "always";
   double time_limit_s = 10;
   std::string linear_solver = "sparse_normal_cholesky";
   std::string sparse_library = "suite_sparse";
   bool warm_start = false;
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
-  double trust_region_radius = 1e4;
+  double trust_region_radius = 1e6;
   bool jacobi_scaling = false;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
@@ -44,6 +47,14 @@ struct AulaOptions {
     d.Add("mu0", &AulaOptions::mu0, "Initial penalty.").Above(0);
     d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth when the violation falls too slowly.").AtLeast(1);
     d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
+    d.Add("mu_schedule", &AulaOptions::mu_schedule,
+          "always: the penalty grows by mu_factor after every outer iteration that has not converged (as KOMO's "
+          "augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: only when the "
+          "violation fell by less than mu_ratio.")
+        .OneOf({"always", "adaptive"});
+    d.Add("mu_ratio", &AulaOptions::mu_ratio,
+          "adaptive: the penalty grows unless the violation fell below this fraction of the previous one.")
+        .InRange(0, 1);
     d.Add("time_limit_s", &AulaOptions::time_limit_s, "Wall-time limit of one solve.").Above(0);
     d.Add("linear_solver", &AulaOptions::linear_solver, "Ceres linear solver of the inner problems.")
         .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
@@ -56,7 +67,8 @@ struct AulaOptions {
           "search); off (measured 8-25% fewer instructions on the benchmark problems, same cost): keep the "
           "projected step.");
     d.Add("trust_region_radius", &AulaOptions::trust_region_radius,
-          "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton).")
+          "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton; 1e6 measured "
+          "fewest iterations on the benchmark problems).")
         .Above(0);
     d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling, "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so off "
           "is measured a little faster.");
@@ -218,6 +230,7 @@ class Aula final : public TrajectorySolver {
     so.minimizer_progress_to_stdout = false;
 
     double previous_violation = INFINITY;
+    const bool always = options_.mu_schedule == "always";
     double best_violation = INFINITY;
     int stalled = 0;
     int iterations = 0;
@@ -257,6 +270,12 @@ class Aula final : public TrajectorySolver {
           }
         }
       }
+      if (GetLogLevel() == LogLevel::kDebug) {
+        LogDebug("aula outer " + std::to_string(outer) + ": " + std::to_string(summary.iterations.size()) +
+                 " LM iterations (" + std::to_string(summary.num_successful_steps) + " successful), cost " +
+                 std::to_string(summary.final_cost) + ", violation " + std::to_string(violation) + ", mu " +
+                 std::to_string(state.mu));
+      }
       if (violation <= options_.tolerance) {
         Finish(problem, x, SolveStatus::kConverged, "", iterations, result);
         return;
@@ -273,7 +292,7 @@ class Aula final : public TrajectorySolver {
         stalled = 0;
       }
       best_violation = std::min(best_violation, violation);
-      if (violation > 0.25 * previous_violation) state.mu = std::min(state.mu * options_.mu_factor, options_.mu_max);
+      if (always || violation > options_.mu_ratio * previous_violation) state.mu = std::min(state.mu * options_.mu_factor, options_.mu_max);
       previous_violation = violation;
     }
     Finish(problem, x, SolveStatus::kIterationLimit, "outer iteration limit reached", iterations, result);
