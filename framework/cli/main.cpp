@@ -1,5 +1,6 @@
 // The mops command line: plugins, describe, validate, run, bench.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "mops/experiment.hpp"
 #include "mops/log.hpp"
 #include "mops/registry.hpp"
+#include "mops/run_record.hpp"
 #include "mops/runner.hpp"
 #include "mops/suggest.hpp"
 
@@ -178,6 +180,23 @@ int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std
     }
     std::vector<Override> all = sweep.runs[static_cast<std::size_t>(sweep_index)].overrides;
     all.insert(all.end(), overrides.begin(), overrides.end());
+    // A run of a prepared sweep (`mops sweep` wrote sweep.json beside its run directory) must be
+    // the run the sweep planned: the sweep file is read again here, and it may have been edited.
+    const fs::path manifest_file = fs::path(out).parent_path() / "sweep.json";
+    if (!out.empty() && fs::exists(manifest_file)) {
+      const nlohmann::json manifest = nlohmann::json::parse(ReadFile(manifest_file));
+      const auto& runs = manifest.at("runs");
+      std::vector<std::string> planned, now;
+      if (static_cast<std::size_t>(sweep_index) < runs.size()) {
+        for (const auto& o : runs[static_cast<std::size_t>(sweep_index)].at("overrides")) planned.push_back(o.get<std::string>());
+      }
+      for (const Override& o : all) now.push_back(o.text);
+      if (planned != now) {
+        throw Error("run " + std::to_string(sweep_index) + " of " + file + " is no longer the run " +
+                    manifest_file.string() + " planned (the sweep file or the overrides changed since `mops sweep` "
+                    "started); run `mops sweep` again");
+      }
+    }
     overrides = std::move(all);
     experiment_file = sweep.base;
   }

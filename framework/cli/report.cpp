@@ -181,7 +181,7 @@ bool PerformanceFigure(const fs::path& dir, const std::vector<std::string>& task
   p << "set title 'normalised performance (mean, error bars 1.96 std over seeds)'\n";
   p << "set ylabel '1 - log(1 + cost) / log(1 + max error)'\nset yrange [0:1.05]\nset grid ytics\n";
   p << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n";
-  p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset key outside right top\n";
+  p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset key outside below center horizontal\n";
   p << "plot ";
   for (std::size_t i = 0; i < series.size(); ++i) {
     p << (i ? ", " : "") << "'performance.dat' using " << 2 + 2 * i << ":" << 3 + 2 * i

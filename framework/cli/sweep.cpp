@@ -73,7 +73,8 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
   PreparedSweep p;
   p.file = fs::absolute(a.file);
   p.sweep = LoadSweep(p.file);
-  ValidateSweep(p.sweep, ParseOverrides(a.overrides), registry);  // every run is checked before any runs
+  const std::vector<Override> extra = ParseOverrides(a.overrides);
+  ValidateSweep(p.sweep, extra, registry);  // every run is checked before any runs
   p.out = fs::absolute(a.out.empty() ? fs::path("sweeps") / p.sweep.name : fs::path(a.out));
   fs::create_directories(p.out);
   json manifest;
@@ -85,7 +86,7 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
   for (const SweepRun& run : p.sweep.runs) {
     json overrides = json::array();
     for (const Override& o : run.overrides) overrides.push_back(o.text);
-    for (const std::string& o : a.overrides) overrides.push_back(o);
+    for (const Override& o : extra) overrides.push_back(o.text);
     manifest["runs"].push_back(
         {{"index", run.index}, {"label", run.label}, {"dir", RunDir(run.index)}, {"overrides", overrides}});
   }

@@ -147,6 +147,7 @@ std::string OptionSpec::TypeText() const {
 
 std::string OptionSpec::RangeText() const {
   if (!choices.empty()) return "one of: " + JoinNames(choices);
+  if (must_exist) return "must exist";
   if (!minimum && !maximum) return {};
   std::string r = minimum ? (exclusive_minimum ? "(" : "[") + FormatNumber(*minimum) : "(-inf";
   r += ", ";
@@ -290,6 +291,11 @@ void ReadValue(const ConfigNode& n, const OptionSpec& s, const OptionsContext& c
       p = source.parent_path() / p;
     }
     p = std::filesystem::absolute(p, ec).lexically_normal();
+  }
+  std::error_code ec;
+  if (s.must_exist && !text.empty() && !std::filesystem::exists(p, ec)) {
+    Fail(d, n, c, s, "'" + text + "' does not exist" + (p.string() == text ? "" : " (resolved to " + p.string() + ")"));
+    return;
   }
   *out = p;
 }

@@ -24,7 +24,8 @@ struct ReplayOptions {
         .AtLeast(0);
     d.Add("transcript", &ReplayOptions::transcript,
           "A run's transcript.jsonl or a YAML file with a 'replies' list (relative to the config file).")
-        .Required();
+        .Required()
+        .MustExist();
     d.Add("match", &ReplayOptions::match,
           "sequence: the n-th request gets the n-th reply; exact: also require the request's messages to equal "
           "the recorded ones.")

@@ -279,6 +279,13 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   EXPECT_NE(r.err.find("--sweep-index 4 is out of range: sweep 's' (" + sweep.string() + ") has 4 runs, 0 to 3"),
             std::string::npos)
       << r.err;
+  // A run of the sweep directory whose sweep file was edited since is refused.
+  dir.Write("configs/sweeps/s.yaml", "base: ../experiments/base.yaml\nseeds: [1, 2]\n"
+                                     "axes:\n  optimizer: [random_search, cmaes]\n");
+  r = testing::RunCli({"run", sweep.string(), "--sweep-index", "0", "--out", out + "/run_0_again"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("is no longer the run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "sweep" / "run_0_again"));
   // A bad axis value fails before any run.
   const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  run.budget: [10, -1]\n");
   r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});

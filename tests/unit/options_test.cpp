@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "mops/options.hpp"
 #include "mops/suggest.hpp"
 
@@ -60,6 +63,34 @@ TEST(Options, ParsesEveryTypeAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(*s.target, 1e-8);
   EXPECT_EQ(s.path, "/tmp/x");
   EXPECT_EQ(s.inner.depth, 4);
+}
+
+struct Files {
+  std::filesystem::path data;
+  static void Declare(OptionsDeclaration<Files>& d) { d.Add("data", &Files::data, "A file.").MustExist(); }
+};
+
+// A path that must exist is checked when the config is read (so `mops validate` and a sweep's
+// validation catch it before any run), relative to the file it is written in.
+TEST(Options, MustExistPathIsCheckedRelativeToItsFile) {
+  const std::filesystem::path here = std::filesystem::temp_directory_path() / "mops_options_test";
+  std::filesystem::create_directories(here);
+  { std::ofstream(here / "present.txt") << "x"; }
+  { std::ofstream(here / "opts.yaml") << "data: present.txt\n"; }
+  const ConfigNode good = LoadYamlFile(here / "opts.yaml");
+  EXPECT_EQ(ParseOptions<Files>(&good, OptionsContext{"llm.options", "llm/x", {}}).data, here / "present.txt");
+  { std::ofstream(here / "bad.yaml") << "data: absent.txt\n"; }
+  const ConfigNode bad = LoadYamlFile(here / "bad.yaml");
+  try {
+    ParseOptions<Files>(&bad, OptionsContext{"llm.options", "llm/x", {}});
+    ADD_FAILURE() << "a missing file was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1:7: 'llm.options.data' (llm/x): 'absent.txt' does not exist "
+                                         "(resolved to " + (here / "absent.txt").string() + ")"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(here);
 }
 
 TEST(Options, UnknownKeySuggestsClosestAndNamesLocation) {

@@ -47,6 +47,7 @@ struct OptionSpec {
   bool exclusive_maximum = false;
   std::vector<std::string> choices;  ///< allowed strings (kString, kStringList); empty = any
   std::string default_text;          ///< flow YAML of the default; empty when required
+  bool must_exist = false;           ///< kPath: the file or directory must exist
   std::shared_ptr<const OptionsSchema> section;  ///< the nested schema of a kSection
 
   /// "double", "int", "bool", "string", "list of double", "section", …
@@ -183,6 +184,11 @@ class OptionsDeclaration {
     Field& InRange(double lo, double hi) { return AtLeast(lo).AtMost(hi); }
     Field& OneOf(std::vector<std::string> choices) {
       spec_->choices = std::move(choices);
+      return *this;
+    }
+    /// A path option whose file or directory must exist (checked when the config is validated).
+    Field& MustExist() {
+      spec_->must_exist = true;
       return *this;
     }
 
