@@ -37,6 +37,7 @@ struct AulaOptions {
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
   double trust_region_radius = 1e6;
+  double inner_function_tolerance = 1e-4;
   bool jacobi_scaling = false;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
@@ -69,6 +70,9 @@ struct AulaOptions {
     d.Add("trust_region_radius", &AulaOptions::trust_region_radius,
           "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton; 1e6 measured "
           "fewest iterations on the benchmark problems).")
+        .Above(0);
+    d.Add("inner_function_tolerance", &AulaOptions::inner_function_tolerance,
+          "An inner solve stops when an iteration lowers its cost by less than this fraction.")
         .Above(0);
     d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling, "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so off "
           "is measured a little faster.");
@@ -219,7 +223,7 @@ class Aula final : public TrajectorySolver {
     so.sparse_linear_algebra_library_type =
         options_.sparse_library == "suite_sparse" ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
     so.max_num_iterations = options_.max_inner;
-    so.function_tolerance = 1e-4;
+    so.function_tolerance = options_.inner_function_tolerance;
     so.gradient_tolerance = 1e-12;
     so.parameter_tolerance = 1e-10;
     so.num_threads = 1;
