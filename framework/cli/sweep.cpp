@@ -293,13 +293,18 @@ std::string SbatchHeader(const SweepArgs& a, const std::string& job_name, const 
   return s.str();
 }
 
-// Submits one script; returns the job id `sbatch --parsable` printed ("123" or "123;cluster").
+// Submits one script; returns the job id `sbatch --parsable` printed ("123" or "123;cluster"), on
+// the last line that holds one (warnings may come first).
 std::string Submit(const std::vector<std::string>& args) {
   const auto [rc, output] = Capture(args);
-  std::string id = output.substr(0, output.find_first_of(";\n"));
-  const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
-  if (rc != 0 || !numeric) {
-    throw Error("'" + ShellLine(args) + "' failed (exit " + std::to_string(rc) + "): " + output);
+  std::string id, line;
+  std::istringstream lines(output);
+  while (std::getline(lines, line)) {
+    const std::string first = line.substr(0, line.find(';'));
+    if (!first.empty() && first.find_first_not_of("0123456789") == std::string::npos) id = first;
+  }
+  if (rc != 0 || id.empty()) {
+    throw Error("submitting failed (exit " + std::to_string(rc) + " of " + ShellLine(args) + "): " + output);
   }
   return id;
 }
