@@ -62,7 +62,7 @@ struct PreparedSweep {
   Sweep sweep;
   fs::path file;  // absolute
   fs::path out;   // absolute
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> pending;
   int skipped = 0;
 };
 
@@ -99,10 +99,10 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
     }
     std::error_code ec;
     fs::remove_all(dir, ec);  // a failed or interrupted run starts again from nothing
-    p.todo.push_back(i);
+    p.pending.push_back(i);
   }
   if (p.skipped) {
-    LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.todo.size()) + " to run");
+    LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.pending.size()) + " to run");
   }
   return p;
 }
@@ -156,45 +156,52 @@ std::string ProgressText(const std::string& name, int done, int failed, std::siz
   return text;
 }
 
-pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
+// Starts args[0] (looked up on PATH) after `redirect` has added its file actions.
+template <class Redirect>
+pid_t Start(const std::vector<std::string>& args, Redirect redirect) {
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
   for (std::string& s : copy) argv.push_back(s.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  redirect(&fa);
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw Error("cannot start " + args[0] + ": " + std::strerror(rc));
+  if (rc != 0) {
+    const bool slurm = args[0] == "sbatch" || args[0] == "squeue";
+    throw Error("cannot start '" + args[0] + "': " + std::strerror(rc) +
+                (slurm ? " (is Slurm's client, Debian's slurm-client, installed and on PATH?)" : ""));
+  }
   return pid;
+}
+
+// Starts a run with its stdout and stderr in `log`.
+pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
+  return Start(args, [&](posix_spawn_file_actions_t* fa) {
+    posix_spawn_file_actions_addopen(fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(fa, 1, 2);
+  });
 }
 
 // Runs a command and returns its exit code and what it printed (stdout and stderr together).
 std::pair<int, std::string> Capture(const std::vector<std::string>& args) {
   int fds[2];
   if (pipe(fds) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
-  std::vector<std::string> copy = args;
-  std::vector<char*> argv;
-  for (std::string& s : copy) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
-  posix_spawn_file_actions_addclose(&fa, fds[0]);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(fds[1]);
-  if (rc != 0) {
+  try {
+    pid = Start(args, [&](posix_spawn_file_actions_t* fa) {
+      posix_spawn_file_actions_adddup2(fa, fds[1], 1);
+      posix_spawn_file_actions_adddup2(fa, fds[1], 2);
+      posix_spawn_file_actions_addclose(fa, fds[0]);
+    });
+  } catch (...) {
     close(fds[0]);
-    const bool slurm = args[0] == "sbatch" || args[0] == "squeue";
-    throw Error("cannot start '" + args[0] + "': " + std::strerror(rc) +
-                (slurm ? " (is Slurm's client, Debian's slurm-client, installed and on PATH?)" : ""));
+    close(fds[1]);
+    throw;
   }
+  close(fds[1]);
   std::string output;
   char buffer[4096];
   for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) != 0;) {
@@ -216,9 +223,9 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
   ProgressLine progress;
   const Clock::time_point start = Clock::now();
   std::string spawn_error;  // once a run cannot start, none does; the running ones are waited for
-  while (next < p.todo.size() || !running.empty()) {
-    while (spawn_error.empty() && next < p.todo.size() && static_cast<int>(running.size()) < jobs) {
-      const std::size_t i = p.todo[next];
+  while (next < p.pending.size() || !running.empty()) {
+    while (spawn_error.empty() && next < p.pending.size() && static_cast<int>(running.size()) < jobs) {
+      const std::size_t i = p.pending[next];
       try {
         running[Spawn(RunCommand(flags, a, p, std::to_string(i), (p.out / RunDir(i)).string()),
                       (p.out / (RunDir(i) + ".log")).string())] = i;
@@ -244,7 +251,7 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
     }
     running.erase(it);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, running.size(), p.todo.size() - next,
+    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, running.size(), p.pending.size() - next,
                                  elapsed, done + failed),
                     true);
   }
@@ -252,7 +259,7 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
   std::cout << p.out.string() << std::endl;
   LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
           std::to_string(failed) + " failed" +
-          (spawn_error.empty() ? std::string() : ", " + std::to_string(p.todo.size() - next) + " not started"));
+          (spawn_error.empty() ? std::string() : ", " + std::to_string(p.pending.size() - next) + " not started"));
   if (!spawn_error.empty()) throw Error(spawn_error + " (completed runs are kept; run the sweep again to resume)");
   return failed == 0 ? 0 : 1;
 }
@@ -272,12 +279,12 @@ std::string ShellLine(const std::vector<std::string>& args) {
 }
 
 // "0-3,7,9-10": Slurm's array index list for the runs still to do.
-std::string IndexRanges(const std::vector<std::size_t>& todo) {
+std::string IndexRanges(const std::vector<std::size_t>& runs) {
   std::string s;
-  for (std::size_t i = 0; i < todo.size();) {
+  for (std::size_t i = 0; i < runs.size();) {
     std::size_t j = i;
-    while (j + 1 < todo.size() && todo[j + 1] == todo[j] + 1) ++j;
-    s += (s.empty() ? "" : ",") + std::to_string(todo[i]) + (j > i ? "-" + std::to_string(todo[j]) : "");
+    while (j + 1 < runs.size() && runs[j + 1] == runs[j] + 1) ++j;
+    s += (s.empty() ? "" : ",") + std::to_string(runs[i]) + (j > i ? "-" + std::to_string(runs[j]) : "");
     i = j + 1;
   }
   return s;
@@ -324,12 +331,12 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
   const fs::path slurm = p.out / "slurm";
   fs::create_directories(slurm);
   const std::string self = Self();
-  if (p.todo.empty()) {
+  if (p.pending.empty()) {
     LogInfo("every run is completed; nothing to submit");
     std::cout << p.out.string() << std::endl;
     return 0;
   }
-  std::string array = IndexRanges(p.todo);
+  std::string array = IndexRanges(p.pending);
   if (a.throttle > 0) array += "%" + std::to_string(a.throttle);
   std::ostringstream s;
   s << SbatchHeader(a, "mops-" + p.sweep.name, (p.out / "run_%a.log").string());
@@ -371,7 +378,7 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
                                  {"array", array},
                                  {"submitted", IsoTimeUtc(std::chrono::system_clock::now())}});
   WriteFileAtomic(slurm / "jobs.json", jobs.dump(2) + "\n");
-  LogInfo("submitted " + std::to_string(p.todo.size()) + " runs as job array " + array_id + " (" + array +
+  LogInfo("submitted " + std::to_string(p.pending.size()) + " runs as job array " + array_id + " (" + array +
           "), report job " + report_id + " (afterany)");
   if (!a.wait) {
     std::cout << p.out.string() << std::endl;
@@ -385,19 +392,19 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
   while (true) {
     const bool queued = JobsQueued(ids);
     done = failed = 0;
-    for (std::size_t i : p.todo) {
+    for (std::size_t i : p.pending) {
       const std::string status = RunStatus(p.out / RunDir(i));
       done += status == "completed";
       failed += status == "failed";
     }
-    const std::size_t left = p.todo.size() - static_cast<std::size_t>(done + failed);
+    const std::size_t left = p.pending.size() - static_cast<std::size_t>(done + failed);
     progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, 0, left,
                                  std::chrono::duration<double>(Clock::now() - start).count(), done + failed));
     if (!queued) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   progress.Finish();
-  const int not_completed = static_cast<int>(p.todo.size()) - done;
+  const int not_completed = static_cast<int>(p.pending.size()) - done;
   std::cout << p.out.string() << std::endl;
   LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
           std::to_string(not_completed) + " not; logs in " + p.out.string());
