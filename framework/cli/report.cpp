@@ -106,6 +106,8 @@ Stats MeanStd(const std::vector<double>& v) {
   for (double x : v) q += (x - m) * (x - m);
   s.mean = m;
   s.std = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0;
+  // Equal values (a deterministic method over seeds) have no spread, not a rounding residue.
+  if (std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) s.std = 0;
   return s;
 }
 
