@@ -145,12 +145,15 @@ bool Gnuplot(const fs::path& dir, const std::string& stem, const std::string& pl
   g << "set termoption noenhanced\n";
   g << plot;
   g << "set terminal pngcairo size 960,540 noenhanced\nset output '" << stem << ".png'\nreplot\n";
-  g << "set terminal svg size 960,540 dynamic noenhanced\nset output '" << stem << ".svg'\nreplot\nunset output\n";
+  g << "set terminal svg size 960,540 dynamic noenhanced\nset output '" << stem
+    << ".svg'\nreplot\nunset output\n";
   WriteFileAtomic(dir / (stem + ".gp"), g.str());
-  const std::string command = "cd '" + dir.string() + "' && gnuplot '" + stem + ".gp' > '" + stem + ".log' 2>&1";
+  const std::string command =
+      "cd '" + dir.string() + "' && gnuplot '" + stem + ".gp' > '" + stem + ".log' 2>&1";
   const int rc = std::system(command.c_str());
   if (rc != 0) {
-    LogWarning("gnuplot failed on " + (dir / (stem + ".gp")).string() + "; see " + (dir / (stem + ".log")).string());
+    LogWarning("gnuplot failed on " + (dir / (stem + ".gp")).string() + "; see " +
+               (dir / (stem + ".log")).string());
     return false;
   }
   fs::remove(dir / (stem + ".log"));
@@ -227,14 +230,16 @@ bool CostFigure(const fs::path& dir, const std::string& stem, const std::string&
     }
     WriteFileAtomic(dir / data, d.str());
     const std::string title = g->series.empty() ? "(all)" : g->series;
-    p << (any ? ", " : "") << "'" << data << "' using 1:3:4 with filledcurves fs transparent solid 0.2 lc " << k + 1
-      << " notitle, '" << data << "' using 1:2 with lines lw 2 lc " << k + 1 << " title " << GnuplotString(title);
+    p << (any ? ", " : "") << "'" << data << "' using 1:3:4 with filledcurves fs transparent solid 0.2 lc "
+      << k + 1 << " notitle, '" << data << "' using 1:2 with lines lw 2 lc " << k + 1 << " title "
+      << GnuplotString(title);
     any = true;
     ++k;
   }
   if (!any) return false;
-  plot << "set title " << GnuplotString("best cost over evaluations" + (task.empty() ? "" : ": " + task) +
-                                        " (median over seeds, band 25th-75th percentile)")
+  plot << "set title "
+       << GnuplotString("best cost over evaluations" + (task.empty() ? "" : ": " + task) +
+                        " (median over seeds, band 25th-75th percentile)")
        << "\n";
   plot << "set xlabel 'evaluation'\nset ylabel 'best cost so far'\nset grid\nset key top right\n";
   if (positive && hi / lo > 100) plot << "set logscale y\n";
@@ -253,7 +258,8 @@ std::string FileStem(const std::string& s) {
 int RunReport(const std::string& sweep_dir) {
   const fs::path dir(sweep_dir);
   if (!fs::exists(dir / "sweep.json")) {
-    throw Error(dir.string() + " is not a sweep directory (no sweep.json); give the directory `mops sweep` printed");
+    throw Error(dir.string() +
+                " is not a sweep directory (no sweep.json); give the directory `mops sweep` printed");
   }
   const json manifest = json::parse(ReadFile(dir / "sweep.json"));
   std::map<std::string, Group> groups;
@@ -294,10 +300,12 @@ int RunReport(const std::string& sweep_dir) {
     }
     ++g.runs;
     if (r.value("success", false)) ++g.successes;
-    if (r.contains("best_cost") && r["best_cost"].is_number()) g.costs.push_back(r["best_cost"].get<double>());
+    if (r.contains("best_cost") && r["best_cost"].is_number())
+      g.costs.push_back(r["best_cost"].get<double>());
     if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
       g.performances.push_back(r["normalised_performance"].get<double>());
-      if (r.contains("max_error") && r["max_error"].is_number()) g.max_errors.insert(r["max_error"].get<double>());
+      if (r.contains("max_error") && r["max_error"].is_number())
+        g.max_errors.insert(r["max_error"].get<double>());
     }
     g.evaluations.push_back(r.value("evaluations", 0.0));
     g.walls.push_back(r.value("wall_s", 0.0));
@@ -317,16 +325,18 @@ int RunReport(const std::string& sweep_dir) {
     const Stats p = MeanStd(g.performances);
     all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
     const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
-    md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean) << " ± "
-       << Fmt(1.96 * c.std) << " | " << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | "
-       << Fmt(e.mean) << " | " << Fmt(w.mean) << " |\n";
+    md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean)
+       << " ± " << Fmt(1.96 * c.std) << " | "
+       << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | " << Fmt(e.mean) << " | "
+       << Fmt(w.mean) << " |\n";
     csv << '"' << key << "\",\"" << g.task << "\",\"" << g.series << "\"," << g.runs << ","
-        << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std) << ","
-        << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "") << ","
-        << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "\n";
+        << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
+        << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
+        << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "\n";
   }
   if (!all_max_errors.empty()) {
-    md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max error "
+    md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max "
+          "error "
           "(defined by each task plugin, MaxError()):";
     for (double m : all_max_errors) md << " " << Fmt(m);
     md << ".\n";
@@ -339,7 +349,8 @@ int RunReport(const std::string& sweep_dir) {
     fs::create_directories(fig);
     const bool any_performance = std::any_of(groups.begin(), groups.end(),
                                              [](const auto& g) { return !g.second.performances.empty(); });
-    if (any_performance && PerformanceFigure(fig, tasks, series, groups)) figures.push_back("figures/performance");
+    if (any_performance && PerformanceFigure(fig, tasks, series, groups))
+      figures.push_back("figures/performance");
     for (const std::string& t : tasks) {
       std::vector<const Group*> of_task;
       for (const std::string& s : series) {

@@ -102,7 +102,8 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
     p.pending.push_back(i);
   }
   if (p.skipped) {
-    LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.pending.size()) + " to run");
+    LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.pending.size()) +
+            " to run");
   }
   return p;
 }
@@ -113,7 +114,8 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
 std::string Self() {
   std::string self = boost::dll::program_location().string();
   const std::string deleted = " (deleted)";
-  if (self.size() > deleted.size() && self.compare(self.size() - deleted.size(), deleted.size(), deleted) == 0) {
+  if (self.size() > deleted.size() &&
+      self.compare(self.size() - deleted.size(), deleted.size(), deleted) == 0) {
     self.resize(self.size() - deleted.size());
   }
   return self;
@@ -145,10 +147,11 @@ std::string Duration(double s) {
 
 // "12 done, 1 failed, 2 running, 30 waiting, ETA 4m10s": the ETA assumes the remaining runs go as
 // fast as the finished ones did.
-std::string ProgressText(const std::string& name, int done, int failed, std::size_t running, std::size_t waiting,
-                         double elapsed_s, int finished_here) {
+std::string ProgressText(const std::string& name, int done, int failed, std::size_t running,
+                         std::size_t waiting, double elapsed_s, int finished_here) {
   std::string text = "sweep " + name + ": " + std::to_string(done) + " done, " + std::to_string(failed) +
-                     " failed, " + std::to_string(running) + " running, " + std::to_string(waiting) + " waiting";
+                     " failed, " + std::to_string(running) + " running, " + std::to_string(waiting) +
+                     " waiting";
   if (finished_here > 0 && running + waiting > 0) {
     // Wall time per finished run (parallel runs included) times the runs left.
     text += ", ETA " + Duration(elapsed_s / finished_here * static_cast<double>(running + waiting));
@@ -246,21 +249,23 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
       ++done;
     } else {
       ++failed;
-      LogWarning("run " + std::to_string(it->second) + " (" + p.sweep.runs[it->second].label + ") failed; see " +
-                 (p.out / (RunDir(it->second) + ".log")).string());
+      LogWarning("run " + std::to_string(it->second) + " (" + p.sweep.runs[it->second].label +
+                 ") failed; see " + (p.out / (RunDir(it->second) + ".log")).string());
     }
     running.erase(it);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, running.size(), p.pending.size() - next,
-                                 elapsed, done + failed),
+    progress.Update(ProgressText(p.sweep.name, done + p.skipped, failed, running.size(),
+                                 p.pending.size() - next, elapsed, done + failed),
                     true);
   }
   progress.Finish();
   std::cout << p.out.string() << std::endl;
-  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
-          std::to_string(failed) + " failed" +
-          (spawn_error.empty() ? std::string() : ", " + std::to_string(p.pending.size() - next) + " not started"));
-  if (!spawn_error.empty()) throw Error(spawn_error + " (completed runs are kept; run the sweep again to resume)");
+  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) +
+          " runs completed, " + std::to_string(failed) + " failed" +
+          (spawn_error.empty() ? std::string()
+                               : ", " + std::to_string(p.pending.size() - next) + " not started"));
+  if (!spawn_error.empty())
+    throw Error(spawn_error + " (completed runs are kept; run the sweep again to resume)");
   return failed == 0 ? 0 : 1;
 }
 
@@ -363,8 +368,8 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
     return 0;
   }
   const std::string array_id = Submit({"sbatch", "--parsable", (slurm / "array.sbatch").string()});
-  const std::string report_id =
-      Submit({"sbatch", "--parsable", "--dependency=afterany:" + array_id, (slurm / "report.sbatch").string()});
+  const std::string report_id = Submit(
+      {"sbatch", "--parsable", "--dependency=afterany:" + array_id, (slurm / "report.sbatch").string()});
   json jobs;
   if (fs::exists(slurm / "jobs.json")) {
     try {
@@ -406,8 +411,8 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
   progress.Finish();
   const int not_completed = static_cast<int>(p.pending.size()) - done;
   std::cout << p.out.string() << std::endl;
-  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) + " runs completed, " +
-          std::to_string(not_completed) + " not; logs in " + p.out.string());
+  LogInfo(std::to_string(done + p.skipped) + " of " + std::to_string(p.sweep.runs.size()) +
+          " runs completed, " + std::to_string(not_completed) + " not; logs in " + p.out.string());
   return not_completed == 0 ? 0 : 1;
 }
 
@@ -415,14 +420,17 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
 
 void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   static SweepArgs args;
-  CLI::App* sweep = app.add_subcommand("sweep", "Run every run of a sweep on local processes or Slurm (resumable)");
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "Run every run of a sweep on local processes or Slurm (resumable)");
   sweep->add_option("config", args.file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
   sweep->add_option("overrides", args.overrides, "key.path=value overrides for every run");
-  sweep->add_option("--out", args.out, "Sweep directory (default: sweeps/<name>); shared by every node for Slurm");
+  sweep->add_option("--out", args.out,
+                    "Sweep directory (default: sweeps/<name>); shared by every node for Slurm");
   sweep->add_option("--backend", args.backend, "local: a process pool here; slurm: an sbatch job array")
       ->check(CLI::IsMember({"local", "slurm"}));
   sweep->add_option("--jobs", args.jobs, "local: runs at once (default 1)")->check(CLI::PositiveNumber);
-  sweep->add_option("--throttle", args.throttle, "slurm: at most K array tasks at once (%K)")->check(CLI::PositiveNumber);
+  sweep->add_option("--throttle", args.throttle, "slurm: at most K array tasks at once (%K)")
+      ->check(CLI::PositiveNumber);
   sweep->add_option("--partition", args.partition, "slurm: partition");
   sweep->add_option("--time", args.time, "slurm: time limit per run (e.g. 00:30:00)");
   sweep->add_option("--mem", args.mem, "slurm: memory per run (e.g. 4G)");
@@ -435,11 +443,15 @@ void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
     try {
       if (args.backend == "local" && (args.throttle || args.wait || args.dry_run || !args.partition.empty() ||
                                       !args.time.empty() || !args.mem.empty() || args.cpus_per_task)) {
-        throw Error("--throttle, --partition, --time, --mem, --cpus-per-task, --wait and --dry-run need --backend slurm");
+        throw Error(
+            "--throttle, --partition, --time, --mem, --cpus-per-task, --wait and --dry-run need --backend "
+            "slurm");
       }
-      if (args.backend == "slurm" && args.jobs) throw Error("--jobs is for --backend local; use --throttle for slurm");
+      if (args.backend == "slurm" && args.jobs)
+        throw Error("--jobs is for --backend local; use --throttle for slurm");
       const PreparedSweep prepared = Prepare(flags, args);
-      *exit_code = args.backend == "slurm" ? SubmitSlurm(flags, args, prepared) : RunLocal(flags, args, prepared);
+      *exit_code =
+          args.backend == "slurm" ? SubmitSlurm(flags, args, prepared) : RunLocal(flags, args, prepared);
     } catch (const ConfigError& e) {
       std::cerr << "error: invalid configuration\n" << e.what() << "\n";
       *exit_code = 2;
@@ -449,8 +461,11 @@ void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
     }
   });
   static std::string report_dir;
-  CLI::App* report = app.add_subcommand("report", "Aggregate a sweep's runs into report.md, report.csv and figures/");
-  report->add_option("sweep_dir", report_dir, "The directory `mops sweep` printed")->required()->check(CLI::ExistingDirectory);
+  CLI::App* report =
+      app.add_subcommand("report", "Aggregate a sweep's runs into report.md, report.csv and figures/");
+  report->add_option("sweep_dir", report_dir, "The directory `mops sweep` printed")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   report->callback([exit_code] {
     try {
       *exit_code = RunReport(report_dir);

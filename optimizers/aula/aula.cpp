@@ -46,7 +46,7 @@ struct AulaOptions {
     d.Add("max_outer", &AulaOptions::max_outer, "Augmented Lagrangian (multiplier) iterations at most.").InRange(1, 1000);
     d.Add("max_inner", &AulaOptions::max_inner, "Levenberg-Marquardt iterations per outer iteration.").InRange(1, 10000);
     d.Add("mu0", &AulaOptions::mu0, "Initial penalty.").Above(0);
-    d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth when the violation falls too slowly.").AtLeast(1);
+    d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth factor (when it grows: mu_schedule).").AtLeast(1);
     d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
     d.Add("mu_schedule", &AulaOptions::mu_schedule,
           "always: the penalty grows by mu_factor after every outer iteration that has not converged (as KOMO's "
