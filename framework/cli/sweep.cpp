@@ -90,16 +90,36 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
     manifest["runs"].push_back(
         {{"index", run.index}, {"label", run.label}, {"dir", RunDir(run.index)}, {"overrides", overrides}});
   }
+  // What an earlier `mops sweep` into this directory planned: a completed run is kept only when it
+  // is still the same run (the sweep file or the overrides may have changed since).
+  json previous;
+  if (fs::exists(p.out / "sweep.json")) {
+    try {
+      previous = json::parse(ReadFile(p.out / "sweep.json")).at("runs");
+    } catch (const std::exception&) {
+      previous = json::array();
+    }
+  }
   WriteFileAtomic(p.out / "sweep.json", manifest.dump(2) + "\n");
+  int changed = 0;
   for (std::size_t i = 0; i < p.sweep.runs.size(); ++i) {
     const fs::path dir = p.out / RunDir(i);
+    const bool same = previous.is_array() && i < previous.size() && previous[i].is_object() &&
+                      previous[i].value("overrides", json::array()) == manifest["runs"][i]["overrides"];
     if (RunStatus(dir) == "completed") {
-      ++p.skipped;
-      continue;
+      if (same) {
+        ++p.skipped;
+        continue;
+      }
+      ++changed;
     }
     std::error_code ec;
     fs::remove_all(dir, ec);  // a failed or interrupted run starts again from nothing
     p.pending.push_back(i);
+  }
+  if (changed) {
+    LogWarning(std::to_string(changed) + " completed runs are not the runs this sweep now plans (its file or "
+               "overrides changed); they run again");
   }
   if (p.skipped) {
     LogInfo(std::to_string(p.skipped) + " runs already completed; " + std::to_string(p.pending.size()) +

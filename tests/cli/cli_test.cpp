@@ -286,6 +286,14 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is no longer the run"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "sweep" / "run_0_again"));
+  // Resuming the edited sweep redoes the runs whose plan changed (0-3 swapped optimizers) only.
+  r = testing::RunCli({"sweep", sweep.string(), "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("4 completed runs are not the runs this sweep now plans"), std::string::npos) << r.err;
+  const nlohmann::json redone = nlohmann::json::parse(ReadFile(dir.path() / "sweep" / "run_0" / "run.json"));
+  EXPECT_NE(redone.dump().find("random_search"), std::string::npos);
+  r = testing::RunCli({"sweep", sweep.string(), "--out", out});
+  EXPECT_NE(r.err.find("4 runs already completed; 0 to run"), std::string::npos) << r.err;
   // A bad axis value fails before any run.
   const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  run.budget: [10, -1]\n");
   r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});
