@@ -56,7 +56,12 @@ TrajectoryProblem Keyframes(int steps) {
   const int tcp = robot->LinkIndex("panda_tcp");
   const int mid = steps / 2 - 1, last = steps - 1;
   const auto position = features::Position(robot, PandaBase(), tcp, Eigen::Vector3d::Zero());
-  const auto down = features::AxisAlignment(robot, PandaBase(), tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ());
+  // "Tool pointing down" as the x and y components of the tool's z axis: two rows with full-rank
+  // Jacobians. (The dot product with -z held at 1 sits at its maximum, so its gradient vanishes at
+  // the solution: IPOPT's restoration then fails and the augmented Lagrangian converges slowly.)
+  const auto tool_z = features::Axis(robot, PandaBase(), tcp, Eigen::Vector3d::UnitZ());
+  const Eigen::MatrixXd xy = Eigen::MatrixXd::Identity(3, 3).topRows(2);
+  const Eigen::Vector3d down_axis(0, 0, -1);
   p.AddCost("smooth", features::Acceleration(7), 0, last, 0.1);
   p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, last);
   // The tool stays 5 cm above the table top (z = 0.65): 0.70 - z <= 0.
@@ -64,10 +69,10 @@ TrajectoryProblem Keyframes(int steps) {
             features::PointPlaneDistance(robot, PandaBase(), tcp, Eigen::Vector3d::Zero(), {0, 0, 0.70}, {0, 0, 1}), 0,
             last, -1.0);
   p.AddEq("key1_position", position, mid, mid, 1, Eigen::Vector3d(0.25, 0.35, 0.85));
-  p.AddEq("key1_down", down, mid, mid, 1, Eigen::VectorXd::Ones(1));
+  p.Add(Objective{"key1_down", tool_z, ObjectiveType::kEq, mid, mid, 1, down_axis, xy});
   p.AddEq("key1_stop", features::Velocity(7), mid, mid, 0.1);
   p.AddEq("key2_position", position, last, last, 1, Eigen::Vector3d(-0.2, 0.45, 0.90));
-  p.AddEq("key2_down", down, last, last, 1, Eigen::VectorXd::Ones(1));
+  p.Add(Objective{"key2_down", tool_z, ObjectiveType::kEq, last, last, 1, down_axis, xy});
   p.AddEq("key2_stop", features::Velocity(7), last, last, 0.1);
   return p;
 }
