@@ -115,6 +115,7 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
     }
     std::error_code ec;
     fs::remove_all(dir, ec);  // a failed or interrupted run starts again from nothing
+    fs::remove(p.out / (RunDir(i) + ".log"), ec);
     p.pending.push_back(i);
   }
   if (changed) {
