@@ -77,6 +77,7 @@ mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp
   conformance/optimizer/optimizer_conformance.cpp
   conformance/solver/solver_conformance.cpp
+  conformance/solver/aula_test.cpp
   conformance/simulator/simulator_conformance.cpp
   conformance/environment/environment_conformance.cpp
   conformance/task/task_conformance.cpp

@@ -226,6 +226,7 @@ class JointFeature final : public Feature {
   }
   int dimension() const override { return kind_ == Kind::kLimits ? 2 * n_ : n_; }
   int order() const override { return kind_ == Kind::kVelocity ? 1 : kind_ == Kind::kAcceleration ? 2 : 0; }
+  bool linear() const override { return true; }
   bool JointBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override {
     if (kind_ != Kind::kLimits) return false;
     *lower = lower_;
@@ -351,6 +352,10 @@ TrajectoryProblem& TrajectoryProblem::Add(Objective o) {
   if (o.first_step < 0 || o.last_step >= steps_ || o.first_step > o.last_step) {
     throw UsageError("objective '" + o.name + "': steps [" + std::to_string(o.first_step) + ", " +
                      std::to_string(o.last_step) + "] are not within [0, " + std::to_string(steps_ - 1) + "]");
+  }
+  if (o.feature->order() < 0 || o.feature->order() > 2) {
+    throw UsageError("objective '" + o.name + "': feature '" + o.feature->name() + "' has order " +
+                     std::to_string(o.feature->order()) + "; features depend on 1 to 3 consecutive steps (order 0, 1 or 2)");
   }
   const int d = o.feature->dimension();
   if (o.target.size() != 0 && o.target.size() != d) {

@@ -39,6 +39,9 @@ struct AulaOptions {
   double trust_region_radius = 1e6;
   double inner_function_tolerance = 1e-4;
   bool jacobi_scaling = false;
+  double inner_stop_decrease = 1e-2;
+  bool speculative_jacobians = true;
+  bool condense_linear_costs = true;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
     d.Add("tolerance", &AulaOptions::tolerance, "Largest equality |h| and inequality g allowed at convergence.")
@@ -74,6 +77,21 @@ struct AulaOptions {
     d.Add("inner_function_tolerance", &AulaOptions::inner_function_tolerance,
           "An inner solve stops when an iteration lowers its cost by less than this fraction.")
         .Above(0);
+    d.Add("inner_stop_decrease", &AulaOptions::inner_stop_decrease,
+          "An inner solve also stops after a step taken without damping (trust region not below its initial radius) that "
+          "lowered the cost by less than this fraction: near the solution Gauss-Newton's next step gains about the square "
+          "of that, and Ceres' function tolerance would only notice after computing it, and discard it. 0: off. "
+          "Measured 7-20% fewer instructions on the benchmark problems, same costs to 1e-4.")
+        .InRange(0, 1);
+    d.Add("speculative_jacobians", &AulaOptions::speculative_jacobians,
+          "Compute the Jacobians with every evaluation of a candidate step (kept for when Ceres takes the step, which it "
+          "asks for next) instead of only after it is taken; measured 4-5% fewer instructions on the benchmark problems, "
+          "where nearly every step is taken.");
+    d.Add("condense_linear_costs", &AulaOptions::condense_linear_costs,
+          "Replace the cost terms on linear features (velocities, accelerations) by one equivalent least-squares term "
+          "of n rows per step (a banded Cholesky factor of their Hessian) when they have more rows than that, e.g. "
+          "a velocity and an acceleration cost: same steps, less linear algebra (push benchmark: 9% fewer "
+          "instructions).");
     d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling, "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so off "
           "is measured a little faster.");
     d.Add("warm_start", &AulaOptions::warm_start,
@@ -85,26 +103,32 @@ struct AulaOptions {
 // What the residual blocks of one solve share.
 struct SolveState {
   double mu = 10;
+  bool speculative_jacobians = true;
   const TrajectoryProblem* problem = nullptr;
 };
 
-// One objective at one step with the augmented Lagrangian transform of its rows.
+// One objective at one step with the augmented Lagrangian transform of its rows. It keeps its last
+// raw rows and Jacobians with the configurations they were computed at: Ceres evaluates the same
+// point twice (a candidate's cost, then, once the step is taken, its Jacobian), the multiplier update
+// evaluates it again, and the next outer iteration starts with it.
 class ObjectiveBlock final : public ceres::CostFunction {
  public:
   ObjectiveBlock(const TrajectoryProblem& p, int objective, int step, SolveState* state, double* multipliers)
-      : term_(p, objective, step), state_(state), multipliers_(multipliers) {
+      : term_(p, objective, step), state_(state), multipliers_(multipliers), n_(p.dofs()) {
     set_num_residuals(term_.rows());
-    for (std::size_t i = 0; i < term_.steps().size(); ++i) mutable_parameter_block_sizes()->push_back(p.dofs());
+    for (std::size_t i = 0; i < term_.steps().size(); ++i) mutable_parameter_block_sizes()->push_back(n_);
     rows_.resize(term_.rows());
+    cached_q_.resize(term_.steps().size() * n_);
+    cached_jacobian_.resize(term_.steps().size() * term_.rows() * n_);
   }
 
   const TermEvaluator& term() const { return term_; }
   const Eigen::VectorXd& rows() const { return rows_; }
   /// The rows at `q` (one configuration per term step), without the AL transform.
-  bool Rows(double const* const* q) const { return term_.Evaluate(q, rows_.data(), nullptr); }
+  bool Rows(double const* const* q) const { return EvaluateTerm(q, false); }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    if (!term_.Evaluate(parameters, rows_.data(), jacobians)) return false;
+    if (!EvaluateTerm(parameters, jacobians != nullptr)) return false;
     const int m = static_cast<int>(rows_.size());
     const double mu = state_->mu, sqrt_mu = std::sqrt(mu);
     const ObjectiveType type = term_.objective().type;
@@ -112,32 +136,246 @@ class ObjectiveBlock final : public ceres::CostFunction {
       double w = 1;
       if (type == ObjectiveType::kCost) {
         residuals[i] = rows_[i];
-        continue;
-      }
-      const double shifted = rows_[i] + multipliers_[i] / mu;
-      if (type == ObjectiveType::kEq || shifted > 0) {
-        residuals[i] = sqrt_mu * shifted;
-        w = sqrt_mu;
       } else {
-        residuals[i] = 0;
-        w = 0;
-      }
-      if (jacobians) {
-        for (std::size_t b = 0; b < term_.steps().size(); ++b) {
-          if (jacobians[b] == nullptr) continue;
-          double* row = jacobians[b] + static_cast<std::ptrdiff_t>(i) * parameter_block_sizes()[b];
-          for (int c = 0; c < parameter_block_sizes()[b]; ++c) row[c] *= w;
+        const double shifted = rows_[i] + multipliers_[i] / mu;
+        if (type == ObjectiveType::kEq || shifted > 0) {
+          residuals[i] = sqrt_mu * shifted;
+          w = sqrt_mu;
+        } else {
+          residuals[i] = 0;
+          w = 0;
         }
+      }
+      if (jacobians == nullptr) continue;
+      for (std::size_t b = 0; b < term_.steps().size(); ++b) {
+        if (jacobians[b] == nullptr) continue;
+        const double* from = cached_jacobian_.data() + (b * m + i) * n_;
+        double* to = jacobians[b] + static_cast<std::ptrdiff_t>(i) * n_;
+        for (int c = 0; c < n_; ++c) to[c] = w * from[c];
       }
     }
     return true;
   }
 
  private:
+  // rows_ (and cached_jacobian_, when wanted or speculative) at q, unless they are cached already.
+  bool EvaluateTerm(double const* const* q, bool want_jacobians) const {
+    const std::size_t blocks = term_.steps().size();
+    bool hit = cache_valid_ && (cache_has_jacobians_ || !want_jacobians);
+    for (std::size_t b = 0; b < blocks && hit; ++b) hit = std::equal(q[b], q[b] + n_, cached_q_.data() + b * n_);
+    if (hit) return true;
+    const bool jacobians = want_jacobians || state_->speculative_jacobians;
+    double* jp[3] = {nullptr, nullptr, nullptr};
+    for (std::size_t b = 0; b < blocks; ++b) {
+      std::copy(q[b], q[b] + n_, cached_q_.data() + b * n_);
+      if (jacobians) jp[b] = cached_jacobian_.data() + b * rows_.size() * n_;
+    }
+    cache_valid_ = term_.Evaluate(q, rows_.data(), jacobians ? jp : nullptr);
+    cache_has_jacobians_ = jacobians;
+    return cache_valid_;
+  }
+
   TermEvaluator term_;
   SolveState* state_;
   double* multipliers_;
+  int n_;
   mutable Eigen::VectorXd rows_;
+  mutable std::vector<double> cached_q_, cached_jacobian_;
+  mutable bool cache_valid_ = false, cache_has_jacobians_ = false;
+};
+
+// The cost objectives on linear features (velocities, accelerations, ...), all steps together, are
+// one quadratic f(q) = ||J q + r0||^2 = q'Hq - 2b'q + ||r0||^2 whose Hessian H = J'J is block-banded.
+// With H = R'R (R upper block-banded, from a banded block Cholesky) and R'c = b,
+// f(q) = ||R q - c||^2 + (||r0||^2 - ||c||^2): n rows per step instead of n per term and step, with
+// the same J'J and gradient, so Levenberg-Marquardt takes the same steps for less linear algebra.
+struct CondensedCosts {
+  int width = 0;                           // block bandwidth of H
+  std::vector<Eigen::MatrixXd> R;          // R[t * (width + 1) + k]: block (t, t + k)
+  std::vector<Eigen::VectorXd> c;          // per step
+  double constant = 0;                     // ||r0||^2 - ||c||^2
+};
+
+// False when the linear costs do not make H positive definite (a step they do not reach), or the
+// robot has more than kMaxCondensedDofs joints: the caller then keeps the terms as they are.
+constexpr int kMaxCondensedDofs = 16;
+using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCondensedDofs, kMaxCondensedDofs>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCondensedDofs, 1>;
+
+// c += sign a'b, skipping the zeros of a (the Jacobians of velocities and accelerations are
+// multiples of the identity; Eigen's products of dynamic 7 x 7 matrices cost several times more).
+template <typename A, typename B, typename C>
+void AddAtB(const A& a, const B& b, double sign, C* c) {
+  for (Eigen::Index k = 0; k < a.rows(); ++k) {
+    for (Eigen::Index i = 0; i < a.cols(); ++i) {
+      const double v = sign * a(k, i);
+      if (v == 0) continue;
+      for (Eigen::Index j = 0; j < b.cols(); ++j) (*c)(i, j) += v * b(k, j);
+    }
+  }
+}
+
+// A <- U with U'U = A (upper triangle; the strict lower one zeroed). False when A is not clearly
+// positive definite.
+bool UpperCholesky(Small* A) {
+  const int n = static_cast<int>(A->rows());
+  Small& a = *A;
+  double largest = 0;
+  for (int i = 0; i < n; ++i) largest = std::max(largest, a(i, i));
+  for (int i = 0; i < n; ++i) {
+    double d = a(i, i);
+    for (int k = 0; k < i; ++k) d -= a(k, i) * a(k, i);
+    if (!(d > 1e-12 * largest)) return false;
+    a(i, i) = std::sqrt(d);
+    for (int j = i + 1; j < n; ++j) {
+      double v = a(i, j);
+      for (int k = 0; k < i; ++k) v -= a(k, i) * a(k, j);
+      a(i, j) = v / a(i, i);
+      a(j, i) = 0;
+    }
+  }
+  return true;
+}
+
+// X <- U'^-1 X for upper-triangular U (forward substitution; Eigen's blocked solver is slow at n = 7).
+template <typename M>
+void LowerSolve(const Small& U, M* X) {
+  const int n = static_cast<int>(U.rows());
+  for (int col = 0; col < X->cols(); ++col) {
+    for (int i = 0; i < n; ++i) {
+      double v = (*X)(i, col);
+      for (int j = 0; j < i; ++j) {
+        if (U(j, i) != 0) v -= U(j, i) * (*X)(j, col);
+      }
+      (*X)(i, col) = v / U(i, i);
+    }
+  }
+}
+
+bool CondenseLinearCosts(const TrajectoryProblem& p, const std::vector<int>& objectives, CondensedCosts* out) {
+  const int T = p.steps(), n = p.dofs();
+  if (n > kMaxCondensedDofs) return false;
+  int width = 0;
+  for (int oi : objectives) width = std::max(width, p.objectives()[oi].feature->order());
+  const int w1 = width + 1;
+  std::vector<Small> H(static_cast<std::size_t>(T) * w1, Small::Zero(n, n));
+  std::vector<SmallVector> b(T, SmallVector::Zero(n));
+  double r0_norm2 = 0;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  for (int oi : objectives) {
+    const Objective& o = p.objectives()[oi];
+    const int m = o.rows();
+    RowMatrix J[3] = {RowMatrix(m, n), RowMatrix(m, n), RowMatrix(m, n)};
+    double* jp[3] = {J[0].data(), J[1].data(), J[2].data()};
+    const double* q[3] = {zero.data(), zero.data(), zero.data()};
+    Eigen::VectorXd r0(m);
+    for (int t = o.first_step; t <= o.last_step; ++t) {
+      const TermEvaluator term(p, oi, t);
+      const std::vector<int>& steps = term.steps();
+      if (steps.empty()) continue;
+      if (!term.Evaluate(q, r0.data(), jp)) return false;
+      r0_norm2 += r0.squaredNorm();
+      for (std::size_t i = 0; i < steps.size(); ++i) {
+        const int si = steps[i];
+        AddAtB(J[i], r0, -1, &b[si]);
+        for (std::size_t j = i; j < steps.size(); ++j) {
+          AddAtB(J[i], J[j], 1, &H[static_cast<std::size_t>(si) * w1 + (steps[j] - si)]);
+        }
+      }
+    }
+  }
+  // Banded block Cholesky, H = R'R, and the forward substitution R'c = b.
+  std::vector<Small> R(static_cast<std::size_t>(T) * w1, Small::Zero(n, n));
+  std::vector<SmallVector> c(T);
+  auto block = [&](int s, int t) -> Small& { return R[static_cast<std::size_t>(s) * w1 + (t - s)]; };
+  double c_norm2 = 0;
+  for (int t = 0; t < T; ++t) {
+    Small diag = H[static_cast<std::size_t>(t) * w1];
+    for (int s = std::max(0, t - width); s < t; ++s) AddAtB(block(s, t), block(s, t), -1, &diag);
+    if (!UpperCholesky(&diag)) return false;
+    const Small& U = diag;
+    block(t, t) = U;
+    for (int k = 1; k <= width && t + k < T; ++k) {
+      Small rhs = H[static_cast<std::size_t>(t) * w1 + k];
+      for (int s = std::max(0, t + k - width); s < t; ++s) AddAtB(block(s, t), block(s, t + k), -1, &rhs);
+      LowerSolve(U, &rhs);
+      block(t, t + k) = rhs;
+    }
+    SmallVector rhs = b[t];
+    for (int s = std::max(0, t - width); s < t; ++s) AddAtB(block(s, t), c[s], -1, &rhs);
+    LowerSolve(U, &rhs);
+    c[t] = rhs;
+    c_norm2 += c[t].squaredNorm();
+  }
+  out->width = width;
+  out->R.assign(R.begin(), R.end());
+  out->c.assign(c.begin(), c.end());
+  out->constant = std::max(0.0, r0_norm2 - c_norm2);
+  return true;
+}
+
+// Step t's rows of the condensed costs: sum_k R(t, t+k) q_{t+k} - c_t.
+class CondensedBlock final : public ceres::CostFunction {
+ public:
+  CondensedBlock(const CondensedCosts& costs, int t, int steps) {
+    const int n = static_cast<int>(costs.c[t].size());
+    set_num_residuals(n);
+    c_ = costs.c[t];
+    for (int k = 0; k <= costs.width && t + k < steps; ++k) {
+      mutable_parameter_block_sizes()->push_back(n);
+      blocks_.emplace_back(costs.R[static_cast<std::size_t>(t) * (costs.width + 1) + k]);
+    }
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int n = static_cast<int>(c_.size());
+    Eigen::Map<Eigen::VectorXd> r(residuals, n);
+    r = -c_;
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
+      r.noalias() += blocks_[k] * Eigen::Map<const Eigen::VectorXd>(parameters[k], n);
+      if (jacobians && jacobians[k]) Eigen::Map<RowMatrix>(jacobians[k], n, n) = blocks_[k];
+    }
+    return true;
+  }
+
+ private:
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::VectorXd c_;
+  std::vector<RowMatrix> blocks_;
+};
+
+// A constant residual (the condensed costs' constant), so Ceres' cost, and its relative tolerances,
+// stay those of the problem.
+class ConstantBlock final : public ceres::CostFunction {
+ public:
+  ConstantBlock(double value, int n) : value_(value) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const*, double* residuals, double** jacobians) const override {
+    residuals[0] = value_;
+    if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + parameter_block_sizes()[0], 0.0);
+    return true;
+  }
+
+ private:
+  double value_;
+};
+
+// Ends an inner solve after an undamped step that lowered the cost by less than `fraction` of it
+// (Ceres' function tolerance tests the step after, whose linear solve it then throws away).
+class SmallDecreaseStop final : public ceres::IterationCallback {
+ public:
+  SmallDecreaseStop(double fraction, double initial_radius) : fraction_(fraction), initial_radius_(initial_radius) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    const double before = it.cost + it.cost_change;
+    const bool small = it.iteration > 0 && it.step_is_successful && it.trust_region_radius >= initial_radius_ &&
+                       it.cost_change >= 0 && it.cost_change < fraction_ * before;
+    return small ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double fraction_, initial_radius_;
 };
 
 class Aula final : public TrajectorySolver {
@@ -153,6 +391,7 @@ class Aula final : public TrajectorySolver {
                        : problem.initial_guess();
     SolveState state;
     state.mu = options_.mu0;
+    state.speculative_jacobians = options_.speculative_jacobians;
     state.problem = &problem;
 
     // Multipliers: one per row of every constrained (objective, step).
@@ -187,13 +426,38 @@ class Aula final : public TrajectorySolver {
         }
       }
     }
+    // Linear cost terms with more rows than the n per step of their condensed form are condensed.
+    std::vector<int> linear_costs;
+    long linear_rows = 0;
+    for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
+      const Objective& o = problem.objectives()[oi];
+      if (o.type != ObjectiveType::kCost || !o.feature->linear()) continue;
+      linear_costs.push_back(static_cast<int>(oi));
+      linear_rows += static_cast<long>(o.rows()) * (o.last_step - o.first_step + 1);
+    }
+    CondensedCosts condensed;
+    const bool condense = options_.condense_linear_costs && linear_rows > static_cast<long>(problem.dofs()) * problem.steps() &&
+                          CondenseLinearCosts(problem, linear_costs, &condensed);
+    std::vector<bool> skip = as_bounds;
+    if (condense) {
+      for (int oi : linear_costs) skip[oi] = true;
+      if (condensed.constant > 0) {
+        ceres_problem.AddResidualBlock(new ConstantBlock(std::sqrt(condensed.constant), problem.dofs()), nullptr, x.row(0));
+      }
+    }
     // Step-major order: Ceres evaluates blocks in the order they were added, so the features of
     // one step run one after another and share its forward kinematics (RobotModel::Chain's cache).
     std::size_t used = 0;
     for (int t = 0; t < problem.steps(); ++t) {
+      if (condense) {
+        auto* block = new CondensedBlock(condensed, t, problem.steps());
+        std::vector<double*> params;
+        for (int k = 0; k < static_cast<int>(block->parameter_block_sizes().size()); ++k) params.push_back(x.row(t + k));
+        ceres_problem.AddResidualBlock(block, nullptr, params);
+      }
       for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
         const Objective& o = problem.objectives()[oi];
-        if (as_bounds[oi] || t < o.first_step || t > o.last_step) continue;
+        if (skip[oi] || t < o.first_step || t > o.last_step) continue;
         double* mult = nullptr;
         if (o.type != ObjectiveType::kCost) {
           mult = multipliers.data() + used;
@@ -233,6 +497,8 @@ class Aula final : public TrajectorySolver {
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
 
+    SmallDecreaseStop stop(options_.inner_stop_decrease, options_.trust_region_radius);
+    if (options_.inner_stop_decrease > 0) so.callbacks.push_back(&stop);
     double previous_violation = INFINITY;
     const bool always = options_.mu_schedule == "always";
     double best_violation = INFINITY;
@@ -278,7 +544,7 @@ class Aula final : public TrajectorySolver {
         LogDebug("aula outer " + std::to_string(outer) + ": " + std::to_string(summary.iterations.size()) +
                  " LM iterations (" + std::to_string(summary.num_successful_steps) + " successful), cost " +
                  std::to_string(summary.final_cost) + ", violation " + std::to_string(violation) + ", mu " +
-                 std::to_string(state.mu));
+                 std::to_string(state.mu) + " (" + summary.message + ")");
       }
       if (violation <= options_.tolerance) {
         Finish(problem, x, SolveStatus::kConverged, "", iterations, result);

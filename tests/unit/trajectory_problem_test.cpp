@@ -88,6 +88,71 @@ TEST(Features, JacobiansAgreeWithFiniteDifferences) {
   for (const auto& f : all) {
     for (int trial = 0; trial < 5; ++trial) CheckJacobian(*f, rng);
   }
+  // Exactly the joint-space features say they are linear (solvers condense the costs on them).
+  for (const auto& f : all) {
+    const bool joint_space = f->name() == "joint_limits" || f->name() == "joint_position" || f->name() == "velocity" ||
+                             f->name() == "acceleration";
+    EXPECT_EQ(f->linear(), joint_space) << f->name();
+  }
+}
+
+// A feature that says it is linear is affine: f(q1) = f(q0) + J (q1 - q0) with J the same at both.
+TEST(Features, LinearFeaturesAreAffine) {
+  const auto robot = Panda();
+  const std::vector<std::shared_ptr<Feature>> linear = {
+      features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), features::JointPosition(7),
+      features::Velocity(7), features::Acceleration(7)};
+  Rng rng(5);
+  for (const auto& f : linear) {
+    const int n = 7, d = f->dimension(), k = f->order() + 1;
+    std::vector<std::vector<double>> q0(k, std::vector<double>(n)), q1 = q0;
+    for (int b = 0; b < k; ++b) {
+      for (int i = 0; i < n; ++i) {
+        q0[b][i] = rng.Uniform(-2, 2);
+        q1[b][i] = rng.Uniform(-2, 2);
+      }
+    }
+    auto evaluate = [&](std::vector<std::vector<double>>& q, std::vector<double>* value, std::vector<std::vector<double>>* J) {
+      std::vector<const double*> qp;
+      std::vector<double*> jp;
+      for (auto& qi : q) qp.push_back(qi.data());
+      value->assign(d, 0);
+      J->assign(k, std::vector<double>(d * n));
+      for (auto& j : *J) jp.push_back(j.data());
+      f->Evaluate(qp.data(), 0.1, value->data(), jp.data());
+    };
+    std::vector<double> v0, v1;
+    std::vector<std::vector<double>> J0, J1;
+    evaluate(q0, &v0, &J0);
+    evaluate(q1, &v1, &J1);
+    EXPECT_EQ(J0, J1) << f->name();
+    for (int r = 0; r < d; ++r) {
+      double predicted = v0[r];
+      for (int b = 0; b < k; ++b) {
+        for (int i = 0; i < n; ++i) predicted += J0[b][r * n + i] * (q1[b][i] - q0[b][i]);
+      }
+      EXPECT_NEAR(v1[r], predicted, 1e-9 * std::max(1.0, std::abs(v1[r]))) << f->name() << " row " << r;
+    }
+  }
+}
+
+// Features depend on 1 to 3 consecutive steps; a plugin's feature of another order is refused.
+TEST(TrajectoryProblem, RefusesAFeatureOfOrderAboveTwo) {
+  class Jerk final : public Feature {
+   public:
+    std::string name() const override { return "jerk"; }
+    int dimension() const override { return 7; }
+    int order() const override { return 3; }
+    void Evaluate(const double* const*, double, double*, double* const*) const override {}
+  };
+  const auto robot = Panda();
+  TrajectoryProblem p(robot, Base(), Eigen::VectorXd::Zero(7), 10, 0.1);
+  try {
+    p.AddCost("jerk", std::make_shared<Jerk>(), 0, 9);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'jerk' has order 3"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Geometry, SignedDistances) {

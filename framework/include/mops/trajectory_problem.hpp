@@ -33,6 +33,9 @@ class Feature {
     (void)upper;
     return false;
   }
+  /// The value is affine in q (constant Jacobians), e.g. velocities and accelerations: a solver may
+  /// then condense the costs on it into an equivalent, smaller least-squares term.
+  virtual bool linear() const { return false; }
 };
 
 /// Features over the robot. Positions are in the world frame (the robot's base pose applied).

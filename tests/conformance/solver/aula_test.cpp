@@ -1,0 +1,90 @@
+// aula's speed-ups must not change what it solves: each is compared with the solve without it.
+#include <cmath>
+
+#include "../plugin_conformance.hpp"
+#include "mops/benchmark_problems.hpp"
+#include "mops/config_node.hpp"
+#include "mops/trajectory_problem.hpp"
+#include "mops/trajectory_solver.hpp"
+
+namespace mops {
+namespace {
+
+SolveResult SolveWith(const TrajectoryProblem& p, const std::string& options_yaml) {
+  const ConfigNode options = ParseYaml(options_yaml, "aula_test.yaml");
+  return testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &options, OptionsContext{})->Solve(p);
+}
+
+double MaxDifference(const Trajectory& a, const Trajectory& b) {
+  double d = 0;
+  for (int t = 0; t < a.steps; ++t) {
+    for (int i = 0; i < a.dofs; ++i) d = std::max(d, std::abs(a.row(t)[i] - b.row(t)[i]));
+  }
+  return d;
+}
+
+// The push problem has a velocity and an acceleration cost: condensed into one term of 7 rows per
+// step with the same J'J and gradient, Levenberg-Marquardt takes the same steps.
+TEST(Aula, CondensedLinearCostsTakeTheSameSteps) {
+  const TrajectoryProblem p = MakeBenchmarkProblem("push");
+  const SolveResult plain = SolveWith(p, "{condense_linear_costs: false}");
+  const SolveResult condensed = SolveWith(p, "{condense_linear_costs: true}");
+  ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
+  ASSERT_EQ(condensed.status, SolveStatus::kConverged) << condensed.message;
+  EXPECT_EQ(condensed.iterations, plain.iterations);
+  EXPECT_NEAR(condensed.cost, plain.cost, 1e-8 * plain.cost);
+  EXPECT_LT(MaxDifference(condensed.trajectory, plain.trajectory), 1e-7);
+}
+
+// Linear costs that leave steps out make their Hessian singular: aula keeps the terms as they are.
+TEST(Aula, LinearCostsThatLeaveStepsOutAreKept) {
+  // Steps 0-5 have a velocity and an acceleration cost (84 rows, more than 7 x 10), steps 6-9 only a
+  // position cost.
+  const auto robot = LoadPanda();
+  TrajectoryProblem p(robot, PandaBase(), PandaHome(), 10, 0.1);
+  const int tcp = robot->LinkIndex("panda_tcp");
+  p.AddCost("early_velocity", features::Velocity(7), 0, 5, 0.1);
+  p.AddCost("early_acceleration", features::Acceleration(7), 0, 5, 0.1);
+  p.AddCost("late_position", features::Position(robot, PandaBase(), tcp, Eigen::Vector3d::Zero()), 6, 9, 1,
+            Eigen::Vector3d(0.1, 0.35, 1.0));
+  p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, 9);
+  const SolveResult plain = SolveWith(p, "{condense_linear_costs: false}");
+  const SolveResult asked = SolveWith(p, "{condense_linear_costs: true}");
+  ASSERT_EQ(asked.status, SolveStatus::kConverged) << asked.message;
+  EXPECT_EQ(asked.iterations, plain.iterations);
+  EXPECT_EQ(asked.cost, plain.cost);
+}
+
+// Jacobians computed with a candidate's cost are the ones computed after the step is taken.
+TEST(Aula, SpeculativeJacobiansChangeNothing) {
+  for (const std::string& name : BenchmarkProblemNames()) {
+    const TrajectoryProblem p = MakeBenchmarkProblem(name);
+    const SolveResult later = SolveWith(p, "{speculative_jacobians: false}");
+    const SolveResult early = SolveWith(p, "{speculative_jacobians: true}");
+    ASSERT_EQ(early.status, SolveStatus::kConverged) << name << ": " << early.message;
+    EXPECT_EQ(early.iterations, later.iterations) << name;
+    EXPECT_NEAR(early.cost, later.cost, 1e-12 * later.cost) << name;
+    EXPECT_LT(MaxDifference(early.trajectory, later.trajectory), 1e-12) << name;
+  }
+}
+
+// Stopping an inner solve after a small undamped step costs no accuracy and saves iterations.
+TEST(Aula, SmallDecreaseStopKeepsTheSolution) {
+  int with_stop = 0, without = 0;
+  for (const std::string& name : BenchmarkProblemNames()) {
+    const TrajectoryProblem p = MakeBenchmarkProblem(name);
+    const SolveResult full = SolveWith(p, "{inner_stop_decrease: 0}");
+    const SolveResult stopped = SolveWith(p, "{inner_stop_decrease: 0.01}");
+    ASSERT_EQ(stopped.status, SolveStatus::kConverged) << name << ": " << stopped.message;
+    EXPECT_LE(stopped.max_eq_violation, 1e-4) << name;
+    EXPECT_LE(stopped.max_ineq_violation, 1e-4) << name;
+    EXPECT_NEAR(stopped.cost, full.cost, 1e-3 * full.cost) << name;
+    EXPECT_LE(stopped.iterations, full.iterations) << name;
+    with_stop += stopped.iterations;
+    without += full.iterations;
+  }
+  EXPECT_LT(with_stop, without);
+}
+
+}  // namespace
+}  // namespace mops
