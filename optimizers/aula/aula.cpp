@@ -318,30 +318,43 @@ bool CondenseLinearCosts(const TrajectoryProblem& p, const std::vector<int>& obj
 // Step t's rows of the condensed costs: sum_k R(t, t+k) q_{t+k} - c_t.
 class CondensedBlock final : public ceres::CostFunction {
  public:
-  CondensedBlock(const CondensedCosts& costs, int t, int steps) {
-    const int n = static_cast<int>(costs.c[t].size());
-    set_num_residuals(n);
-    c_ = costs.c[t];
+  CondensedBlock(const CondensedCosts& costs, int t, int steps) : n_(static_cast<int>(costs.c[t].size())) {
+    set_num_residuals(n_);
+    c_.assign(costs.c[t].data(), costs.c[t].data() + n_);
     for (int k = 0; k <= costs.width && t + k < steps; ++k) {
-      mutable_parameter_block_sizes()->push_back(n);
-      blocks_.emplace_back(costs.R[static_cast<std::size_t>(t) * (costs.width + 1) + k]);
+      mutable_parameter_block_sizes()->push_back(n_);
+      const Eigen::MatrixXd& R = costs.R[static_cast<std::size_t>(t) * (costs.width + 1) + k];
+      std::vector<double> dense(static_cast<std::size_t>(n_) * n_);
+      for (int i = 0; i < n_; ++i) {
+        for (int j = 0; j < n_; ++j) {
+          dense[static_cast<std::size_t>(i) * n_ + j] = R(i, j);
+          if (R(i, j) != 0) nonzeros_.push_back({static_cast<int>(k), i, j, R(i, j)});
+        }
+      }
+      blocks_.push_back(std::move(dense));
     }
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int n = static_cast<int>(c_.size());
-    Eigen::Map<Eigen::VectorXd> r(residuals, n);
-    r = -c_;
-    for (std::size_t k = 0; k < blocks_.size(); ++k) {
-      r.noalias() += blocks_[k] * Eigen::Map<const Eigen::VectorXd>(parameters[k], n);
-      if (jacobians && jacobians[k]) Eigen::Map<RowMatrix>(jacobians[k], n, n) = blocks_[k];
+    for (int i = 0; i < n_; ++i) residuals[i] = -c_[i];
+    // R blocks are mostly diagonal (the costs treat every joint alike): only their nonzeros count.
+    for (const Entry& e : nonzeros_) residuals[e.row] += e.value * parameters[e.block][e.col];
+    if (jacobians) {
+      for (std::size_t k = 0; k < blocks_.size(); ++k) {
+        if (jacobians[k]) std::copy(blocks_[k].begin(), blocks_[k].end(), jacobians[k]);
+      }
     }
     return true;
   }
 
  private:
-  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::VectorXd c_;
-  std::vector<RowMatrix> blocks_;
+  struct Entry {
+    int block, row, col;
+    double value;
+  };
+  int n_;
+  std::vector<double> c_;
+  std::vector<std::vector<double>> blocks_;  // row-major n x n
+  std::vector<Entry> nonzeros_;
 };
 
 // A constant residual (the condensed costs' constant), so Ceres' cost, and its relative tolerances,
