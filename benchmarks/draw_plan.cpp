@@ -2,15 +2,17 @@
 // against one problem per line, each starting where the previous one ended (issue 6 asks which is
 // better). The plan is the recorded star program's initial guess: 10 lines.
 //
-//   build/benchmarks/mops_bench_draw_plan [repeats]
+//   build/benchmarks/mops_bench_draw_plan [repeats] [key=value ...]   (aula options, e.g. condense_linear_costs=false)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "draw_skill.hpp"
 #include "mops/benchmark_problems.hpp"
+#include "mops/config_node.hpp"
 #include "mops/registry.hpp"
 #include "mops/trajectory_solver.hpp"
 
@@ -19,8 +21,19 @@ using namespace mops::draw;
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 5;
+  std::string yaml = "{";
+  for (int i = 2; i < argc; ++i) {
+    const std::string kv = argv[i];
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) {
+      std::fprintf(stderr, "expected key=value, got '%s'\n", argv[i]);
+      return 2;
+    }
+    yaml += (i > 2 ? ", " : "") + kv.substr(0, eq) + ": " + kv.substr(eq + 1);
+  }
+  const ConfigNode solver_options = ParseYaml(yaml + "}", "command line");
   const PluginRegistry registry = PluginRegistry::Scan(PluginRegistry::DefaultSearchPath());
-  PluginPtr<TrajectorySolver> aula = registry.Create<TrajectorySolver>("aula", nullptr, OptionsContext{});
+  PluginPtr<TrajectorySolver> aula = registry.Create<TrajectorySolver>("aula", &solver_options, OptionsContext{});
   const auto robot = LoadPanda();
   const Board board;
   std::vector<Eigen::Vector2d> points;

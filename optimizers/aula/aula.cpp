@@ -40,6 +40,7 @@ struct AulaOptions {
   double inner_function_tolerance = 1e-4;
   bool jacobi_scaling = false;
   double inner_stop_decrease = 1e-2;
+  double inequality_margin = 1e-3;
   bool speculative_jacobians = true;
   bool condense_linear_costs = true;
 
@@ -83,6 +84,13 @@ struct AulaOptions {
           "of that, and Ceres' function tolerance would only notice after computing it, and discard it. 0: off. "
           "Measured 7-20% fewer instructions on the benchmark problems, same costs to 1e-4.")
         .InRange(0, 1);
+    d.Add("inequality_margin", &AulaOptions::inequality_margin,
+          "An inactive inequality row that has been active (positive multiplier) and is closer than this to becoming "
+          "active again (in row units, like tolerance) keeps its Jacobian in the Gauss-Newton model with a zero "
+          "residual: the gradient stays exact, and a step that would activate it is modelled instead of taken and "
+          "rejected. 0: off. Measured on configs/experiments/draw_star.yaml (budget 13): 37% fewer Levenberg-Marquardt "
+          "iterations, rejected steps 1008 -> 50, trajectory costs within 0.02%.")
+        .AtLeast(0);
     d.Add("speculative_jacobians", &AulaOptions::speculative_jacobians,
           "Compute the Jacobians with every evaluation of a candidate step (kept for when Ceres takes the step, which it "
           "asks for next) instead of only after it is taken; measured 4-5% fewer instructions on the benchmark problems, "
@@ -104,6 +112,7 @@ struct AulaOptions {
 struct SolveState {
   double mu = 10;
   bool speculative_jacobians = true;
+  double inequality_margin = 0;
   const TrajectoryProblem* problem = nullptr;
 };
 
@@ -130,6 +139,7 @@ class ObjectiveBlock final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     if (!EvaluateTerm(parameters, jacobians != nullptr)) return false;
     const int m = static_cast<int>(rows_.size());
+
     const double mu = state_->mu, sqrt_mu = std::sqrt(mu);
     const ObjectiveType type = term_.objective().type;
     for (int i = 0; i < m; ++i) {
@@ -142,8 +152,11 @@ class ObjectiveBlock final : public ceres::CostFunction {
           residuals[i] = sqrt_mu * shifted;
           w = sqrt_mu;
         } else {
+          // Inactive: no residual. A row that has been active (positive multiplier) keeps its
+          // Jacobian within the margin of activation (zero residual, so the gradient is still
+          // exact): a step that would activate it again is then modelled, not taken and rejected.
           residuals[i] = 0;
-          w = 0;
+          w = multipliers_[i] > 0 && shifted > -state_->inequality_margin ? sqrt_mu : 0;
         }
       }
       if (jacobians == nullptr) continue;
@@ -405,6 +418,7 @@ class Aula final : public TrajectorySolver {
     SolveState state;
     state.mu = options_.mu0;
     state.speculative_jacobians = options_.speculative_jacobians;
+    state.inequality_margin = options_.inequality_margin;
     state.problem = &problem;
 
     // Multipliers: one per row of every constrained (objective, step).

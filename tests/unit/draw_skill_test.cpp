@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "draw_skill.hpp"
 #include "mops/benchmark_problems.hpp"
+#include "mops/config_node.hpp"
 #include "mops/trajectory_solver.hpp"
 #include "test_support.hpp"
 
@@ -39,6 +42,46 @@ TEST(DrawSkill, ALineIsDrawnOnTheBoard) {
       EXPECT_GT(local.z() - board.thickness / 2, 0.03 - 1e-3) << "line " << k << " step " << t;
     }
   }
+}
+
+}  // namespace
+}  // namespace mops::draw
+
+namespace mops::draw {
+namespace {
+
+// The pen's clearance during travel is an inequality that becomes active: aula's inequality margin
+// keeps it in the Gauss-Newton model once it has been active, so steps that would activate it again
+// are not taken and rejected. Same solutions, fewer iterations than without the margin.
+TEST(DrawSkill, InequalityMarginSavesIterationsNotAccuracy) {
+  const auto robot = LoadPanda();
+  const Board board;
+  DrawSkillOptions options;
+  options.travel_steps = options.stroke_steps = 10;  // the draw environment's default
+  int with = 0, without = 0;
+  Eigen::VectorXd q = PandaHome();
+  // A star's outline, line after line from where the last one ended (as the draw environment does).
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 5; ++i) {
+    const double outer = i * 2 * M_PI / 5 - M_PI / 2;
+    points.emplace_back(0.32 + 0.2 * std::cos(outer), 0.24 + 0.2 * std::sin(outer));
+    points.emplace_back(0.32 + 0.1 * std::cos(outer + M_PI / 5), 0.24 + 0.1 * std::sin(outer + M_PI / 5));
+  }
+  for (int i = 0; i < 10; ++i) {
+    const DrawLine line{points[i].x(), points[i].y(), points[(i + 1) % 10].x(), points[(i + 1) % 10].y()};
+    const TrajectoryProblem p = CompileDrawPlan({line}, robot, PandaBase(), q, board, options);
+    const ConfigNode off = ParseYaml("{inequality_margin: 0}", "test");
+    const SolveResult plain = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &off, OptionsContext{})->Solve(p);
+    const SolveResult margin = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", nullptr, OptionsContext{})->Solve(p);
+    ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
+    ASSERT_EQ(margin.status, SolveStatus::kConverged) << margin.message;
+    EXPECT_LE(margin.max_ineq_violation, 1e-4);
+    EXPECT_NEAR(margin.cost, plain.cost, 1e-3 * plain.cost) << "line " << i;
+    with += margin.iterations;
+    without += plain.iterations;
+    q = Eigen::Map<const Eigen::VectorXd>(margin.trajectory.row(margin.trajectory.steps - 1), q.size());
+  }
+  EXPECT_LT(with, 0.8 * without);  // measured 97 against 179
 }
 
 }  // namespace
