@@ -5,8 +5,13 @@
 //   equality h                 sqrt(mu) (h + lambda / mu)
 //   inequality g               sqrt(mu) max(0, g + kappa / mu)
 // after which lambda += mu h, kappa = max(0, kappa + mu g), and mu grows (by default after every
-// outer iteration that has not converged, as in KOMO). The Ceres problem is built once and reused by every outer iteration; its
-// residuals read the multipliers from the solve's own state, so Solve is thread-safe.
+// outer iteration that has not converged, as in KOMO). The Ceres problem is built once and reused by
+// every outer iteration; its residuals read the multipliers from the solve's own state, so Solve is
+// thread-safe. What makes it fast, each an option measured in `mops describe solver/aula`: costs on
+// linear features condensed (CondenseLinearCosts), inner solves that end before the step Ceres would
+// compute and discard (SmallDecreaseStop), evaluations cached per residual block with speculative
+// Jacobians (ObjectiveBlock), and once-active inequalities kept in the Gauss-Newton model near
+// activation (inequality_margin).
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -45,16 +50,22 @@ struct AulaOptions {
   bool condense_linear_costs = true;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
-    d.Add("tolerance", &AulaOptions::tolerance, "Largest equality |h| and inequality g allowed at convergence.")
+    d.Add("tolerance", &AulaOptions::tolerance,
+          "Largest equality |h| and inequality g allowed at convergence.")
         .Above(0);
-    d.Add("max_outer", &AulaOptions::max_outer, "Augmented Lagrangian (multiplier) iterations at most.").InRange(1, 1000);
-    d.Add("max_inner", &AulaOptions::max_inner, "Levenberg-Marquardt iterations per outer iteration.").InRange(1, 10000);
+    d.Add("max_outer", &AulaOptions::max_outer, "Augmented Lagrangian (multiplier) iterations at most.")
+        .InRange(1, 1000);
+    d.Add("max_inner", &AulaOptions::max_inner, "Levenberg-Marquardt iterations per outer iteration.")
+        .InRange(1, 10000);
     d.Add("mu0", &AulaOptions::mu0, "Initial penalty.").Above(0);
-    d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth factor (when it grows: mu_schedule).").AtLeast(1);
+    d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth factor (when it grows: mu_schedule).")
+        .AtLeast(1);
     d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
     d.Add("mu_schedule", &AulaOptions::mu_schedule,
-          "always: the penalty grows by mu_factor after every outer iteration that has not converged (as KOMO's "
-          "augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: only when the "
+          "always: the penalty grows by mu_factor after every outer iteration that has not converged (as "
+          "KOMO's "
+          "augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: only when "
+          "the "
           "violation fell by less than mu_ratio.")
         .OneOf({"always", "adaptive"});
     d.Add("mu_ratio", &AulaOptions::mu_ratio,
@@ -72,40 +83,57 @@ struct AulaOptions {
           "search); off (measured 8-25% fewer instructions on the benchmark problems, same cost): keep the "
           "projected step.");
     d.Add("trust_region_radius", &AulaOptions::trust_region_radius,
-          "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton; 1e6 measured "
+          "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton; 1e6 "
+          "measured "
           "fewest iterations on the benchmark problems).")
         .Above(0);
     d.Add("inner_function_tolerance", &AulaOptions::inner_function_tolerance,
           "An inner solve stops when an iteration lowers its cost by less than this fraction.")
         .Above(0);
     d.Add("inner_stop_decrease", &AulaOptions::inner_stop_decrease,
-          "An inner solve also stops after a step taken without damping (trust region not below its initial radius) that "
-          "lowered the cost by less than this fraction (near the solution Gauss-Newton's next step gains about the "
-          "square of that), or after which the next step's gain, predicted from this one's and the ratio of the "
-          "gradient norms, is below inner_function_tolerance. Ceres' own function tolerance only notices after "
-          "computing that next step, and then discards it. 0: off (both tests). Measured 18-31% fewer instructions on "
+          "An inner solve also stops after a step taken without damping (trust region not below its initial "
+          "radius) that "
+          "lowered the cost by less than this fraction (near the solution Gauss-Newton's next step gains "
+          "about the "
+          "square of that), or after which the next step's gain, predicted from this one's and the ratio of "
+          "the "
+          "gradient norms, is below inner_function_tolerance. Ceres' own function tolerance only notices "
+          "after "
+          "computing that next step, and then discards it. 0: off (both tests). Measured 18-31% fewer "
+          "instructions on "
           "the benchmark problems, same costs to 1e-4.")
         .InRange(0, 1);
     d.Add("inequality_margin", &AulaOptions::inequality_margin,
-          "An inactive inequality row that has been active (positive multiplier) and is closer than this to becoming "
-          "active again (in row units, like tolerance) keeps its Jacobian in the Gauss-Newton model with a zero "
-          "residual: the gradient stays exact, and a step that would activate it is modelled instead of taken and "
-          "rejected. 0: off. Measured on configs/experiments/draw_star.yaml (budget 13): 37% fewer Levenberg-Marquardt "
+          "An inactive inequality row that has been active (positive multiplier) and is closer than this to "
+          "becoming "
+          "active again (in row units, like tolerance) keeps its Jacobian in the Gauss-Newton model with a "
+          "zero "
+          "residual: the gradient stays exact, and a step that would activate it is modelled instead of "
+          "taken and "
+          "rejected. 0: off. Measured on configs/experiments/draw_star.yaml (budget 13): 37% fewer "
+          "Levenberg-Marquardt "
           "iterations, rejected steps 1008 -> 50, trajectory costs within 0.02%.")
         .AtLeast(0);
     d.Add("speculative_jacobians", &AulaOptions::speculative_jacobians,
-          "Compute the Jacobians with every evaluation of a candidate step (kept for when Ceres takes the step, which it "
-          "asks for next) instead of only after it is taken; measured 4-5% fewer instructions on the benchmark problems, "
+          "Compute the Jacobians with every evaluation of a candidate step (kept for when Ceres takes the "
+          "step, which it "
+          "asks for next) instead of only after it is taken; measured 5-6% fewer instructions on the "
+          "benchmark problems, "
           "where nearly every step is taken.");
     d.Add("condense_linear_costs", &AulaOptions::condense_linear_costs,
-          "Replace the cost terms on linear features (velocities, accelerations) by one equivalent least-squares term "
-          "of n rows per step (a banded Cholesky factor of their Hessian) when they have more rows than that, e.g. "
-          "a velocity and an acceleration cost: same steps, less linear algebra (push benchmark: 9% fewer "
+          "Replace the cost terms on linear features (velocities, accelerations) by one equivalent "
+          "least-squares term "
+          "of n rows per step (a banded Cholesky factor of their Hessian) when they have more rows than "
+          "that, e.g. "
+          "a velocity and an acceleration cost: same steps, less linear algebra (push benchmark: 18% fewer "
           "instructions).");
-    d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling, "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so off "
+    d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling,
+          "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so "
+          "off "
           "is measured a little faster.");
     d.Add("warm_start", &AulaOptions::warm_start,
-          "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype found "
+          "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype "
+          "found "
           "warm starts inside CMA-ES change which optimum it reaches).");
   }
 };
@@ -177,7 +205,8 @@ class ObjectiveBlock final : public ceres::CostFunction {
   bool EvaluateTerm(double const* const* q, bool want_jacobians) const {
     const std::size_t blocks = term_.steps().size();
     bool hit = cache_valid_ && (cache_has_jacobians_ || !want_jacobians);
-    for (std::size_t b = 0; b < blocks && hit; ++b) hit = std::equal(q[b], q[b] + n_, cached_q_.data() + b * n_);
+    for (std::size_t b = 0; b < blocks && hit; ++b)
+      hit = std::equal(q[b], q[b] + n_, cached_q_.data() + b * n_);
     if (hit) return true;
     const bool jacobians = want_jacobians || state_->speculative_jacobians;
     double* jp[3] = {nullptr, nullptr, nullptr};
@@ -205,16 +234,17 @@ class ObjectiveBlock final : public ceres::CostFunction {
 // f(q) = ||R q - c||^2 + (||r0||^2 - ||c||^2): n rows per step instead of n per term and step, with
 // the same J'J and gradient, so Levenberg-Marquardt takes the same steps for less linear algebra.
 struct CondensedCosts {
-  int width = 0;                           // block bandwidth of H
-  std::vector<Eigen::MatrixXd> R;          // R[t * (width + 1) + k]: block (t, t + k)
-  std::vector<Eigen::VectorXd> c;          // per step
-  double constant = 0;                     // ||r0||^2 - ||c||^2
+  int width = 0;                   // block bandwidth of H
+  std::vector<Eigen::MatrixXd> R;  // R[t * (width + 1) + k]: block (t, t + k)
+  std::vector<Eigen::VectorXd> c;  // per step
+  double constant = 0;             // ||r0||^2 - ||c||^2
 };
 
 // False when the linear costs do not make H positive definite (a step they do not reach), or the
 // robot has more than kMaxCondensedDofs joints: the caller then keeps the terms as they are.
 constexpr int kMaxCondensedDofs = 16;
-using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCondensedDofs, kMaxCondensedDofs>;
+using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCondensedDofs,
+                            kMaxCondensedDofs>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCondensedDofs, 1>;
 
 // c += sign a'b, skipping the zeros of a (the Jacobians of velocities and accelerations are
@@ -267,7 +297,8 @@ void LowerSolve(const Small& U, M* X) {
   }
 }
 
-bool CondenseLinearCosts(const TrajectoryProblem& p, const std::vector<int>& objectives, CondensedCosts* out) {
+bool CondenseLinearCosts(const TrajectoryProblem& p, const std::vector<int>& objectives,
+                         CondensedCosts* out) {
   const int T = p.steps(), n = p.dofs();
   if (n > kMaxCondensedDofs) return false;
   int width = 0;
@@ -403,7 +434,8 @@ class SmallDecreaseStop final : public ceres::IterationCallback {
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     const double previous_gradient = gradient_;
     gradient_ = it.gradient_norm;
-    if (it.iteration == 0 || !it.step_is_successful || it.trust_region_radius < initial_radius_ || it.cost_change < 0) {
+    if (it.iteration == 0 || !it.step_is_successful || it.trust_region_radius < initial_radius_ ||
+        it.cost_change < 0) {
       return ceres::SOLVER_CONTINUE;
     }
     const double before = it.cost + it.cost_change;
@@ -423,7 +455,8 @@ class Aula final : public TrajectorySolver {
   explicit Aula(const AulaOptions& options) : options_(options) {}
 
  protected:
-  void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start, SolveResult* result) const override {
+  void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start,
+               SolveResult* result) const override {
     const auto start = std::chrono::steady_clock::now();
     Trajectory x = options_.warm_start && warm_start && warm_start->steps == problem.steps() &&
                            warm_start->dofs == problem.dofs()
@@ -438,7 +471,8 @@ class Aula final : public TrajectorySolver {
     // Multipliers: one per row of every constrained (objective, step).
     std::size_t total_rows = 0;
     for (const Objective& o : problem.objectives()) {
-      if (o.type != ObjectiveType::kCost) total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
+      if (o.type != ObjectiveType::kCost)
+        total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
     }
     std::vector<double> multipliers(total_rows, 0.0);
 
@@ -452,8 +486,8 @@ class Aula final : public TrajectorySolver {
     for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
       const Objective& o = problem.objectives()[oi];
       Eigen::VectorXd lower, upper;
-      if (options_.limits_as_bounds && o.type == ObjectiveType::kIneq && o.scale > 0 && o.target.size() == 0 &&
-          o.projection.size() == 0 && o.feature->JointBounds(&lower, &upper)) {
+      if (options_.limits_as_bounds && o.type == ObjectiveType::kIneq && o.scale > 0 &&
+          o.target.size() == 0 && o.projection.size() == 0 && o.feature->JointBounds(&lower, &upper)) {
         // Joint limits become bounds of the variables (Ceres projects its steps onto them): exact, and
         // no rows in the linear systems.
         as_bounds[oi] = true;
@@ -477,13 +511,15 @@ class Aula final : public TrajectorySolver {
       linear_rows += static_cast<long>(o.rows()) * (o.last_step - o.first_step + 1);
     }
     CondensedCosts condensed;
-    const bool condense = options_.condense_linear_costs && linear_rows > static_cast<long>(problem.dofs()) * problem.steps() &&
+    const bool condense = options_.condense_linear_costs &&
+                          linear_rows > static_cast<long>(problem.dofs()) * problem.steps() &&
                           CondenseLinearCosts(problem, linear_costs, &condensed);
     std::vector<bool> skip = as_bounds;
     if (condense) {
       for (int oi : linear_costs) skip[oi] = true;
       if (condensed.constant > 0) {
-        ceres_problem.AddResidualBlock(new ConstantBlock(std::sqrt(condensed.constant), problem.dofs()), nullptr, x.row(0));
+        ceres_problem.AddResidualBlock(new ConstantBlock(std::sqrt(condensed.constant), problem.dofs()),
+                                       nullptr, x.row(0));
       }
     }
     // Step-major order: Ceres evaluates blocks in the order they were added, so the features of
@@ -493,7 +529,8 @@ class Aula final : public TrajectorySolver {
       if (condense) {
         auto* block = new CondensedBlock(condensed, t, problem.steps());
         std::vector<double*> params;
-        for (int k = 0; k < static_cast<int>(block->parameter_block_sizes().size()); ++k) params.push_back(x.row(t + k));
+        for (int k = 0; k < static_cast<int>(block->parameter_block_sizes().size()); ++k)
+          params.push_back(x.row(t + k));
         ceres_problem.AddResidualBlock(block, nullptr, params);
       }
       for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
@@ -522,9 +559,10 @@ class Aula final : public TrajectorySolver {
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = options_.linear_solver == "dense_qr"                ? ceres::DENSE_QR
-                            : options_.linear_solver == "dense_normal_cholesky" ? ceres::DENSE_NORMAL_CHOLESKY
-                                                                                : ceres::SPARSE_NORMAL_CHOLESKY;
+    so.linear_solver_type = options_.linear_solver == "dense_qr" ? ceres::DENSE_QR
+                            : options_.linear_solver == "dense_normal_cholesky"
+                                ? ceres::DENSE_NORMAL_CHOLESKY
+                                : ceres::SPARSE_NORMAL_CHOLESKY;
     so.sparse_linear_algebra_library_type =
         options_.sparse_library == "suite_sparse" ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
     so.max_num_iterations = options_.max_inner;
@@ -538,7 +576,8 @@ class Aula final : public TrajectorySolver {
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
 
-    SmallDecreaseStop stop(options_.inner_stop_decrease, options_.inner_function_tolerance, options_.trust_region_radius);
+    SmallDecreaseStop stop(options_.inner_stop_decrease, options_.inner_function_tolerance,
+                           options_.trust_region_radius);
     if (options_.inner_stop_decrease > 0) so.callbacks.push_back(&stop);
     double previous_violation = INFINITY;
     const bool always = options_.mu_schedule == "always";
@@ -556,7 +595,8 @@ class Aula final : public TrajectorySolver {
       ceres::Solve(so, &ceres_problem, &summary);
       iterations += static_cast<int>(summary.iterations.size());
       if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
-        Finish(problem, x, SolveStatus::kNumericalFailure, "inner solve failed: " + summary.message, iterations, result);
+        Finish(problem, x, SolveStatus::kNumericalFailure, "inner solve failed: " + summary.message,
+               iterations, result);
         return;
       }
       // Multiplier update and violation.
@@ -566,7 +606,8 @@ class Aula final : public TrajectorySolver {
         std::vector<const double*> params;
         for (int s : block.term().steps()) params.push_back(x.row(s));
         if (!block.Rows(params.data())) {
-          Finish(problem, x, SolveStatus::kNumericalFailure, "a constraint is not finite at the solution", iterations, result);
+          Finish(problem, x, SolveStatus::kNumericalFailure, "a constraint is not finite at the solution",
+                 iterations, result);
           return;
         }
         double* mult = constrained_multipliers[b];
@@ -595,26 +636,28 @@ class Aula final : public TrajectorySolver {
       if (violation > 0.99 * best_violation && state.mu >= options_.mu_max) {
         if (++stalled >= 3) {
           Finish(problem, x, SolveStatus::kInfeasible,
-                 "constraint violation stalled at " + std::to_string(violation) + " with the largest penalty", iterations,
-                 result);
+                 "constraint violation stalled at " + std::to_string(violation) + " with the largest penalty",
+                 iterations, result);
           return;
         }
       } else {
         stalled = 0;
       }
       best_violation = std::min(best_violation, violation);
-      if (always || violation > options_.mu_ratio * previous_violation) state.mu = std::min(state.mu * options_.mu_factor, options_.mu_max);
+      if (always || violation > options_.mu_ratio * previous_violation)
+        state.mu = std::min(state.mu * options_.mu_factor, options_.mu_max);
       previous_violation = violation;
     }
     Finish(problem, x, SolveStatus::kIterationLimit, "outer iteration limit reached", iterations, result);
   }
 
  private:
-  void Finish(const TrajectoryProblem& problem, Trajectory x, SolveStatus status, std::string message, int iterations,
-              SolveResult* result) const {
+  void Finish(const TrajectoryProblem& problem, Trajectory x, SolveStatus status, std::string message,
+              int iterations, SolveResult* result) const {
     const ProblemEvaluation e = problem.Evaluate(x);
     result->status = status;
-    if (status == SolveStatus::kConverged && (e.max_eq_violation > options_.tolerance || e.max_ineq_violation > options_.tolerance)) {
+    if (status == SolveStatus::kConverged &&
+        (e.max_eq_violation > options_.tolerance || e.max_ineq_violation > options_.tolerance)) {
       result->status = SolveStatus::kIterationLimit;
     }
     result->message = std::move(message);
@@ -631,5 +674,6 @@ class Aula final : public TrajectorySolver {
 }  // namespace
 }  // namespace mops::solvers
 
-MOPS_PLUGIN(mops::TrajectorySolver, "aula", "Augmented Lagrangian over Ceres (Levenberg-Marquardt, sparse Cholesky)",
-            mops::solvers::Aula, mops::solvers::AulaOptions)
+MOPS_PLUGIN(mops::TrajectorySolver, "aula",
+            "Augmented Lagrangian over Ceres (Levenberg-Marquardt, sparse Cholesky)", mops::solvers::Aula,
+            mops::solvers::AulaOptions)
