@@ -4,10 +4,8 @@
 //
 //   build/benchmarks/mops_bench_draw_plan [repeats] [key=value ...]   (aula options, e.g. condense_linear_costs=false)
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 #include <string>
 
 #include "draw_skill.hpp"
@@ -36,14 +34,7 @@ int main(int argc, char** argv) {
   PluginPtr<TrajectorySolver> aula = registry.Create<TrajectorySolver>("aula", &solver_options, OptionsContext{});
   const auto robot = LoadPanda();
   const Board board;
-  std::vector<Eigen::Vector2d> points;
-  for (int i = 0; i < 5; ++i) {
-    const double outer = i * 2 * std::numbers::pi / 5 - std::numbers::pi / 2;
-    points.emplace_back(0.32 + 0.2 * std::cos(outer), 0.24 + 0.2 * std::sin(outer));
-    points.emplace_back(0.32 + 0.1 * std::cos(outer + std::numbers::pi / 5), 0.24 + 0.1 * std::sin(outer + std::numbers::pi / 5));
-  }
-  std::vector<DrawLine> lines;
-  for (int i = 0; i < 10; ++i) lines.push_back({points[i].x(), points[i].y(), points[(i + 1) % 10].x(), points[(i + 1) % 10].y()});
+  const std::vector<DrawLine> lines = StarOutline(0.32, 0.24, 0.2, 0.1);
   for (int steps : {8, 12, 16}) {
     DrawSkillOptions options;
     options.travel_steps = options.stroke_steps = steps;

@@ -1,6 +1,25 @@
 #include "draw_skill.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace mops::draw {
+
+std::vector<DrawLine> StarOutline(double cx, double cy, double outer_radius, double inner_radius) {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 5; ++i) {
+    const double outer = i * 2 * std::numbers::pi / 5 - std::numbers::pi / 2, inner = outer + std::numbers::pi / 5;
+    points.emplace_back(cx + outer_radius * std::cos(outer), cy + outer_radius * std::sin(outer));
+    points.emplace_back(cx + inner_radius * std::cos(inner), cy + inner_radius * std::sin(inner));
+  }
+  std::vector<DrawLine> lines;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& a = points[i];
+    const Eigen::Vector2d& b = points[(i + 1) % points.size()];
+    lines.push_back({a.x(), a.y(), b.x(), b.y()});
+  }
+  return lines;
+}
 
 std::pair<int, int> StrokeSteps(int line, const DrawSkillOptions& o) {
   const int per_line = o.travel_steps + o.stroke_steps;

@@ -14,6 +14,10 @@ struct DrawLine {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< board coordinates (m)
 };
 
+/// The outline of a five-pointed star as 10 lines, outer and inner points alternating, starting at
+/// the top point (the shape of the recorded star program; tests and benchmarks draw it).
+std::vector<DrawLine> StarOutline(double cx, double cy, double outer_radius, double inner_radius);
+
 struct DrawSkillOptions {
   int travel_steps = 16;         ///< steps to reach the start of a line
   int stroke_steps = 16;         ///< steps along the line

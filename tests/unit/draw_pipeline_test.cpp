@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "draw_skill.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "test_support.hpp"
 
@@ -14,16 +14,8 @@ namespace {
 using testing::BuiltinRegistry;
 
 std::vector<Action> StarPlan() {
-  std::vector<Eigen::Vector2d> p;
-  for (int i = 0; i < 5; ++i) {
-    const double outer = i * 2 * std::numbers::pi / 5 - std::numbers::pi / 2;
-    p.emplace_back(0.32 + 0.2 * std::cos(outer), 0.24 + 0.2 * std::sin(outer));
-    p.emplace_back(0.32 + 0.1 * std::cos(outer + std::numbers::pi / 5), 0.24 + 0.1 * std::sin(outer + std::numbers::pi / 5));
-  }
   std::vector<Action> plan;
-  for (int i = 0; i < 10; ++i) {
-    plan.push_back(Action{"draw_line", {p[i].x(), p[i].y(), p[(i + 1) % 10].x(), p[(i + 1) % 10].y()}});
-  }
+  for (const draw::DrawLine& l : draw::StarOutline(0.32, 0.24, 0.2, 0.1)) plan.push_back(Action{"draw_line", {l.x0, l.y0, l.x1, l.y1}});
   return plan;
 }
 

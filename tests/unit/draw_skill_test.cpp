@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "draw_skill.hpp"
 #include "mops/benchmark_problems.hpp"
 #include "mops/config_node.hpp"
@@ -61,14 +59,9 @@ TEST(DrawSkill, InequalityMarginSavesIterationsNotAccuracy) {
   int with = 0, without = 0;
   Eigen::VectorXd q = PandaHome();
   // A star's outline, line after line from where the last one ended (as the draw environment does).
-  std::vector<Eigen::Vector2d> points;
-  for (int i = 0; i < 5; ++i) {
-    const double outer = i * 2 * M_PI / 5 - M_PI / 2;
-    points.emplace_back(0.32 + 0.2 * std::cos(outer), 0.24 + 0.2 * std::sin(outer));
-    points.emplace_back(0.32 + 0.1 * std::cos(outer + M_PI / 5), 0.24 + 0.1 * std::sin(outer + M_PI / 5));
-  }
-  for (int i = 0; i < 10; ++i) {
-    const DrawLine line{points[i].x(), points[i].y(), points[(i + 1) % 10].x(), points[(i + 1) % 10].y()};
+  const std::vector<DrawLine> star = StarOutline(0.32, 0.24, 0.2, 0.1);
+  for (std::size_t i = 0; i < star.size(); ++i) {
+    const DrawLine& line = star[i];
     const TrajectoryProblem p = CompileDrawPlan({line}, robot, PandaBase(), q, board, options);
     const ConfigNode off = ParseYaml("{inequality_margin: 0}", "test");
     const SolveResult plain = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &off, OptionsContext{})->Solve(p);
