@@ -63,10 +63,8 @@ struct AulaOptions {
     d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
     d.Add("mu_schedule", &AulaOptions::mu_schedule,
           "always: the penalty grows by mu_factor after every outer iteration that has not converged (as "
-          "KOMO's "
-          "augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: only when "
-          "the "
-          "violation fell by less than mu_ratio.")
+          "KOMO's augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: "
+          "only when the violation fell by less than mu_ratio.")
         .OneOf({"always", "adaptive"});
     d.Add("mu_ratio", &AulaOptions::mu_ratio,
           "adaptive: the penalty grows unless the violation fell below this fraction of the previous one.")
@@ -84,57 +82,42 @@ struct AulaOptions {
           "projected step.");
     d.Add("trust_region_radius", &AulaOptions::trust_region_radius,
           "Initial trust-region radius of Levenberg-Marquardt (1/lambda: large starts near Gauss-Newton; 1e6 "
-          "measured "
-          "fewest iterations on the benchmark problems).")
+          "measured fewest iterations on the benchmark problems).")
         .Above(0);
     d.Add("inner_function_tolerance", &AulaOptions::inner_function_tolerance,
           "An inner solve stops when an iteration lowers its cost by less than this fraction.")
         .Above(0);
     d.Add("inner_stop_decrease", &AulaOptions::inner_stop_decrease,
           "An inner solve also stops after a step taken without damping (trust region not below its initial "
-          "radius) that "
-          "lowered the cost by less than this fraction (near the solution Gauss-Newton's next step gains "
-          "about the "
-          "square of that), or after which the next step's gain, predicted from this one's and the ratio of "
-          "the "
-          "gradient norms, is below inner_function_tolerance. Ceres' own function tolerance only notices "
-          "after "
-          "computing that next step, and then discards it. 0: off (both tests). Measured 18-31% fewer "
-          "instructions on "
-          "the benchmark problems, same costs to 1e-4.")
+          "radius) that lowered the cost by less than this fraction (near the solution Gauss-Newton's next "
+          "step gains about the square of that), or after which the next step's gain, predicted from this "
+          "one's and the ratio of the gradient norms, is below inner_function_tolerance. Ceres' own function "
+          "tolerance only notices after computing that next step, and then discards it. 0: off (both tests). "
+          "Measured 18-31% fewer instructions on the benchmark problems, same costs to 1e-4.")
         .InRange(0, 1);
     d.Add("inequality_margin", &AulaOptions::inequality_margin,
           "An inactive inequality row that has been active (positive multiplier) and is closer than this to "
-          "becoming "
-          "active again (in row units, like tolerance) keeps its Jacobian in the Gauss-Newton model with a "
-          "zero "
-          "residual: the gradient stays exact, and a step that would activate it is modelled instead of "
-          "taken and "
-          "rejected. 0: off. Measured on configs/experiments/draw_star.yaml (budget 13): 37% fewer "
-          "Levenberg-Marquardt "
-          "iterations, rejected steps 1008 -> 50, trajectory costs within 0.02%.")
+          "becoming active again (in row units, like tolerance) keeps its Jacobian in the Gauss-Newton model "
+          "with a zero residual: the gradient stays exact, and a step that would activate it is modelled "
+          "instead of taken and rejected. 0: off. Measured on configs/experiments/draw_star.yaml (budget "
+          "13): 37% fewer Levenberg-Marquardt iterations, rejected steps 1008 -> 50, trajectory costs within "
+          "0.02%.")
         .AtLeast(0);
     d.Add("speculative_jacobians", &AulaOptions::speculative_jacobians,
           "Compute the Jacobians with every evaluation of a candidate step (kept for when Ceres takes the "
-          "step, which it "
-          "asks for next) instead of only after it is taken; measured 5-6% fewer instructions on the "
-          "benchmark problems, "
-          "where nearly every step is taken.");
+          "step, which it asks for next) instead of only after it is taken; measured 5-6% fewer instructions "
+          "on the benchmark problems, where nearly every step is taken.");
     d.Add("condense_linear_costs", &AulaOptions::condense_linear_costs,
           "Replace the cost terms on linear features (velocities, accelerations) by one equivalent "
-          "least-squares term "
-          "of n rows per step (a banded Cholesky factor of their Hessian) when they have more rows than "
-          "that, e.g. "
-          "a velocity and an acceleration cost: same steps, less linear algebra (push benchmark: 18% fewer "
-          "instructions).");
+          "least-squares term of n rows per step (a banded Cholesky factor of their Hessian) when they have "
+          "more rows than that, e.g. a velocity and an acceleration cost: same steps, less linear algebra "
+          "(push benchmark: 18% fewer instructions).");
     d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling,
           "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so "
-          "off "
-          "is measured a little faster.");
+          "off is measured a little faster.");
     d.Add("warm_start", &AulaOptions::warm_start,
           "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype "
-          "found "
-          "warm starts inside CMA-ES change which optimum it reaches).");
+          "found warm starts inside CMA-ES change which optimum it reaches).");
   }
 };
 
