@@ -36,6 +36,26 @@ TEST(Aula, CondensedLinearCostsTakeTheSameSteps) {
   EXPECT_LT(MaxDifference(condensed.trajectory, plain.trajectory), 1e-7);
 }
 
+// Condensing handles targets, projections and windows: a homing cost on three joints towards a
+// pose away from the start, over the second half, with the velocity and acceleration costs.
+TEST(Aula, CondensedCostsWithTargetsAndProjections) {
+  TrajectoryProblem p = MakeBenchmarkProblem("keyframes", 30);
+  p.AddCost("velocity", features::Velocity(7), 0, 29, 0.1);
+  Eigen::MatrixXd three = Eigen::MatrixXd::Zero(3, 7);
+  three(0, 0) = three(1, 2) = three(2, 4) = 1;
+  Eigen::VectorXd home = PandaHome();
+  home[0] += 0.3;
+  home[4] -= 0.2;
+  p.Add(Objective{"homing", features::JointPosition(7), ObjectiveType::kCost, 15, 29, 0.5, home, three});
+  const SolveResult plain = SolveWith(p, "{condense_linear_costs: false}");
+  const SolveResult condensed = SolveWith(p, "{condense_linear_costs: true}");
+  ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
+  ASSERT_EQ(condensed.status, SolveStatus::kConverged) << condensed.message;
+  EXPECT_EQ(condensed.iterations, plain.iterations);
+  EXPECT_NEAR(condensed.cost, plain.cost, 1e-8 * plain.cost);
+  EXPECT_LT(MaxDifference(condensed.trajectory, plain.trajectory), 1e-7);
+}
+
 // Linear costs that leave steps out make their Hessian singular: aula keeps the terms as they are.
 TEST(Aula, LinearCostsThatLeaveStepsOutAreKept) {
   // Steps 0-5 have a velocity and an acceleration cost (84 rows, more than 7 x 10), steps 6-9 only a
