@@ -83,14 +83,39 @@ int Plugins(const GlobalFlags& flags, const std::string& kind_filter) {
   return 0;
 }
 
-void PrintSchema(const OptionsSchema& schema, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent), ' ');
+std::string DefaultText(const OptionSpec& f) {
+  if (f.type == OptionType::kSection) return "";
+  return f.required ? "(required)" : f.default_text;
+}
+
+// Column widths of the options table: the longest entry of each column (nested names indented)
+// up to a cap, plus two spaces; a longer entry (a long list of allowed values) pushes its row only.
+struct Columns {
+  std::size_t name = 4, type = 4, def = 7, range = 7;
+  void Cap() {
+    name = std::min<std::size_t>(name, 28);
+    type = std::min<std::size_t>(type, 12);
+    def = std::min<std::size_t>(def, 14);
+    range = std::min<std::size_t>(range, 20);
+  }
+};
+
+void MeasureSchema(const OptionsSchema& schema, std::size_t indent, Columns* c) {
   for (const OptionSpec& f : schema.fields) {
-    std::string def = f.required ? "(required)" : f.default_text;
-    if (f.type == OptionType::kSection) def = "";
-    std::cout << pad << Pad(f.name, 20) << Pad(f.TypeText(), 16) << Pad(def, 14) << Pad(f.RangeText(), 20)
-              << f.description << "\n";
-    if (f.type == OptionType::kSection && f.section) PrintSchema(*f.section, indent + 2);
+    c->name = std::max(c->name, indent + f.name.size());
+    c->type = std::max(c->type, f.TypeText().size());
+    c->def = std::max(c->def, DefaultText(f).size());
+    c->range = std::max(c->range, f.RangeText().size());
+    if (f.type == OptionType::kSection && f.section) MeasureSchema(*f.section, indent + 2, c);
+  }
+}
+
+void PrintSchema(const OptionsSchema& schema, std::size_t indent, const Columns& c) {
+  const std::string pad(indent, ' ');
+  for (const OptionSpec& f : schema.fields) {
+    std::cout << "  " << pad << Pad(f.name, c.name + 2 - indent) << Pad(f.TypeText(), c.type + 2)
+              << Pad(DefaultText(f), c.def + 2) << Pad(f.RangeText(), c.range + 2) << f.description << "\n";
+    if (f.type == OptionType::kSection && f.section) PrintSchema(*f.section, indent + 2, c);
   }
 }
 
@@ -116,9 +141,12 @@ int Describe(const GlobalFlags& flags, const std::string& id) {
     return 0;
   }
   std::cout << "options:\n";
-  std::cout << "  " << Pad("name", 20) << Pad("type", 16) << Pad("default", 14) << Pad("allowed", 20)
-            << "description\n";
-  PrintSchema(*e.info->schema, 2);
+  Columns columns;
+  MeasureSchema(*e.info->schema, 0, &columns);
+  columns.Cap();
+  std::cout << "  " << Pad("name", columns.name + 2) << Pad("type", columns.type + 2) << Pad("default", columns.def + 2)
+            << Pad("allowed", columns.range + 2) << "description\n";
+  PrintSchema(*e.info->schema, 0, columns);
   return 0;
 }
 
