@@ -23,10 +23,9 @@ double MaxDifference(const Trajectory& a, const Trajectory& b) {
   return d;
 }
 
-// The push problem has a velocity and an acceleration cost: condensed into one term of 7 rows per
-// step with the same J'J and gradient, Levenberg-Marquardt takes the same steps.
-TEST(Aula, CondensedLinearCostsTakeTheSameSteps) {
-  const TrajectoryProblem p = MakeBenchmarkProblem("push");
+// Solved with and without condensing its linear costs: both converge, in the same iterations, to
+// the same cost and trajectory.
+void ExpectCondensingTakesTheSameSteps(const TrajectoryProblem& p) {
   const SolveResult plain = SolveWith(p, "{condense_linear_costs: false}");
   const SolveResult condensed = SolveWith(p, "{condense_linear_costs: true}");
   ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
@@ -34,6 +33,13 @@ TEST(Aula, CondensedLinearCostsTakeTheSameSteps) {
   EXPECT_EQ(condensed.iterations, plain.iterations);
   EXPECT_NEAR(condensed.cost, plain.cost, 1e-8 * plain.cost);
   EXPECT_LT(MaxDifference(condensed.trajectory, plain.trajectory), 1e-7);
+}
+
+// The push problem has a velocity and an acceleration cost: condensed into one term of 7 rows per
+// step with the same J'J and gradient, Levenberg-Marquardt takes the same steps.
+TEST(Aula, CondensedLinearCostsTakeTheSameSteps) {
+  const TrajectoryProblem p = MakeBenchmarkProblem("push");
+  ExpectCondensingTakesTheSameSteps(p);
 }
 
 // Condensing handles targets, projections and windows: a homing cost on three joints towards a
@@ -47,13 +53,7 @@ TEST(Aula, CondensedCostsWithTargetsAndProjections) {
   home[0] += 0.3;
   home[4] -= 0.2;
   p.Add(Objective{"homing", features::JointPosition(7), ObjectiveType::kCost, 15, 29, 0.5, home, three});
-  const SolveResult plain = SolveWith(p, "{condense_linear_costs: false}");
-  const SolveResult condensed = SolveWith(p, "{condense_linear_costs: true}");
-  ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
-  ASSERT_EQ(condensed.status, SolveStatus::kConverged) << condensed.message;
-  EXPECT_EQ(condensed.iterations, plain.iterations);
-  EXPECT_NEAR(condensed.cost, plain.cost, 1e-8 * plain.cost);
-  EXPECT_LT(MaxDifference(condensed.trajectory, plain.trajectory), 1e-7);
+  ExpectCondensingTakesTheSameSteps(p);
 }
 
 // Linear costs that leave steps out make their Hessian singular: aula keeps the terms as they are.
