@@ -47,8 +47,11 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(MopsPlugin)
 
 add_subdirectory(framework)
-add_subdirectory(optimizers)
+add_subdirectory(methods)
 add_subdirectory(llm)
+add_subdirectory(optimizers)
+add_subdirectory(solvers)
+add_subdirectory(simulators)
 add_subdirectory(environments)
 add_subdirectory(plugins)
 

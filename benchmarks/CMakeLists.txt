@@ -7,6 +7,6 @@ add_dependencies(mops_bench_program_call mops-program-worker)
 set_target_properties(mops_bench_program_call PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")
 
 add_executable(mops_bench_draw_plan draw_plan.cpp)
-target_link_libraries(mops_bench_draw_plan PRIVATE mops::framework mops_draw_geometry)
+target_link_libraries(mops_bench_draw_plan PRIVATE mops::framework mops::draw)
 add_dependencies(mops_bench_draw_plan mops_solver_aula)
 set_target_properties(mops_bench_draw_plan PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "draw_skill.hpp"
+#include "mops/draw/skill.hpp"
 #include "mops/benchmark_problems.hpp"
 #include "mops/config_node.hpp"
 #include "mops/registry.hpp"

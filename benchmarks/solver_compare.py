@@ -63,11 +63,11 @@ def main():
     ap.add_argument("--cpu", type=int, default=None, help="CPU to pin the solves to (default: the fastest allowed)")
     args = ap.parse_args()
     pin(args.cpu)
-    targets = {"keyframes": 8.0, "push": 5.0, "stroke": 5.0}
+    targets = {"keyframes": 8.0, "push": 5.0, "surface_line": 5.0}
     ok = True
     print(f"{'problem':<11}{'solver':<7}{'T':>5}{'median ms':>11}{'iters':>7}{'max eq':>10}{'max ineq':>10}  status")
     medians = {}
-    for problem in ("keyframes", "push", "stroke"):
+    for problem in ("keyframes", "push", "surface_line"):
         for solver in ("aula", "ipopt"):
             r = bench(args.mops, problem, solver, args.repeats if solver == "aula" else max(3, args.repeats // 3))
             medians[(problem, solver)] = r["median_ms"]

@@ -1,11 +1,2 @@
-# Domains (environments) and their task plugins.
-add_library(mops_draw_geometry STATIC draw/draw_geometry.cpp draw/draw_skill.cpp)
-target_include_directories(mops_draw_geometry PUBLIC draw)
-target_link_libraries(mops_draw_geometry PUBLIC mops::framework)
-set_target_properties(mops_draw_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
-mops_add_plugin(mops_environment_draw SOURCES draw/draw_environment.cpp LIBRARIES mops_draw_geometry)
-foreach(task star pentagon hash)
-  mops_add_plugin(mops_task_${task} SOURCES draw/tasks/${task}.cpp LIBRARIES mops_draw_geometry)
-endforeach()
-target_compile_definitions(mops_environment_draw PRIVATE MOPS_DRAW_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/draw/prompts")
-install(DIRECTORY draw/prompts/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/prompts/draw")
+# Domains: each environment folder holds its SDK (sdk/), the environment plugin, its tasks and prompts.
+add_subdirectory(draw)

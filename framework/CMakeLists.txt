@@ -1,31 +1,32 @@
 configure_file(include/mops/version.hpp.in "${PROJECT_BINARY_DIR}/generated/include/mops/version.hpp" @ONLY)
 
 add_library(mops_framework SHARED
-  src/benchmark_problems.cpp
-  src/config_node.cpp
-  src/error.cpp
-  src/evaluation.cpp
-  src/experiment.cpp
-  src/interfaces.cpp
-  src/log.cpp
-  src/meta_loop.cpp
-  src/optimizer.cpp
-  src/options.cpp
-  src/plan_evaluation.cpp
-  src/program.cpp
-  src/prompt.cpp
-  src/plugin.cpp
-  src/registry.cpp
-  src/conformance.cpp
-  src/rng.cpp
-  src/robot_model.cpp
-  src/run_record.cpp
-  src/scene.cpp
-  src/runner.cpp
-  src/suggest.cpp
-  src/test_functions.cpp
-  src/trajectory_problem.cpp
-  src/transcript.cpp
+  config/config_node.cpp
+  config/error.cpp
+  config/experiment.cpp
+  config/log.cpp
+  config/options.cpp
+  config/suggest.cpp
+  plugin/conformance.cpp
+  plugin/interfaces.cpp
+  plugin/plugin.cpp
+  plugin/registry.cpp
+  robot/benchmark_problems.cpp
+  robot/panda.cpp
+  robot/robot_model.cpp
+  robot/scene.cpp
+  robot/trajectory_problem.cpp
+  program/program.cpp
+  program/prompt.cpp
+  program/transcript.cpp
+  engine/evaluation.cpp
+  engine/optimizer.cpp
+  engine/plan_evaluation.cpp
+  engine/program_search.cpp
+  engine/rng.cpp
+  engine/runner.cpp
+  engine/test_functions.cpp
+  record/run_record.cpp
 )
 add_library(mops::framework ALIAS mops_framework)
 target_include_directories(mops_framework PUBLIC

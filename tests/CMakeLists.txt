@@ -71,7 +71,7 @@ mops_test_executable(mops_unit_tests
   unit/draw_skill_test.cpp
   unit/draw_pipeline_test.cpp)
 
-target_link_libraries(mops_unit_tests PRIVATE mops_draw_geometry)
+target_link_libraries(mops_unit_tests PRIVATE mops::draw)
 
 mops_test_executable(mops_conformance_tests
   conformance/llm/llm_conformance.cpp

@@ -2,15 +2,15 @@
 # 10-D ellipsoid (condition 1e6), fixed budget, final value compared across optimisers.
 description: An optimiser on the 10-D ellipsoid with a fixed budget
 defaults:
+  method: bbo
   optimizer: cmaes
-method: bbo
 seed: 1
-run:
-  budget: 3000
-benchmark:
-  function: ellipsoid
-  dimension: 10
-  x0: 3.0
+method:
+  options:
+    function: ellipsoid
+    dimension: 10
+    x0: 3.0
+    budget: 3000
 optimizer:
   options:
     sigma0: 1.0

@@ -2,16 +2,16 @@
 # the framework, without an LLM or a robot (the case the peer comparison in benchmarks/ uses).
 description: CMA-ES on 10-D Rosenbrock
 defaults:
+  method: bbo
   optimizer: cmaes
-method: bbo
 seed: 1
-run:
-  budget: 20000
-benchmark:
-  function: rosenbrock
-  dimension: 10
-  x0: 3.0
-  target: 1.0e-8
+method:
+  options:
+    function: rosenbrock
+    dimension: 10
+    x0: 3.0
+    target: 1.0e-8
+    budget: 20000
 optimizer:
   options:
     sigma0: 1.0

@@ -1,8 +1,8 @@
 # PRoC3S on the hash of the drawing domain, offline with a replayed LLM.
 description: PRoC3S samples the hash (replayed LLM)
-method: proc3s
 seed: 1
 defaults:
+  method: proc3s
   optimizer: random_search
   solver: aula
   simulator: kinematic
@@ -14,9 +14,6 @@ environment:
   plugin: draw
 task:
   plugin: hash
-run:
-  budget: 1000
-  max_feedbacks: 2
 optimizer:
   options:
     include_x0: false

@@ -2,9 +2,9 @@
 # with the project, CMA-ES tunes the program's parameters, aula solves every candidate's motion,
 # the kinematic simulator extracts the ink the camera sees, and the star task scores it.
 description: MOPS draws a five-pointed star (replayed LLM)
-method: mops
 seed: 1
 defaults:
+  method: mops
   optimizer: cmaes
   solver: aula
   simulator: kinematic
@@ -16,6 +16,3 @@ environment:
   plugin: draw
 task:
   plugin: star
-run:
-  budget: 1000
-  max_feedbacks: 2

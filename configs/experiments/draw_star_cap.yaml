@@ -1,8 +1,8 @@
 # CAP on the star of the drawing domain, offline with a replayed LLM.
 description: Code-as-Policies draws the star (replayed LLM)
-method: cap
 seed: 1
 defaults:
+  method: cap
   solver: aula
   simulator: kinematic
 llm:
@@ -13,6 +13,3 @@ environment:
   plugin: draw
 task:
   plugin: star
-run:
-  budget: 1000
-  max_feedbacks: 2

@@ -2,22 +2,18 @@
 # cost below 0.02. Useful to compare with the reference's numbers; the executed setting
 # (draw_star.yaml) scores what the robot really drew.
 description: MOPS draws a star, scored on commanded strokes with the reference's 0.02 target
-method: mops
 seed: 1
 defaults:
+  method: mops
   optimizer: cmaes
   solver: aula
-  simulator: kinematic_commanded
+  simulator: kinematic
+  environment: draw_commanded
 llm:
   plugin: replay
   options:
     transcript: ../../assets/transcripts/draw_star_mops.yaml
-environment:
-  plugin: draw
 task:
   plugin: star
   options:
     target: 0.02
-run:
-  budget: 1000
-  max_feedbacks: 2

@@ -15,9 +15,9 @@ description: BBO ablation on drawing (CMA-ES, hill climbing, random sampling; 10
 base: ../experiments/draw_star.yaml
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 overrides:
-  run.budget: 1000
-  run.max_feedbacks: 0
-  run.stop_at_target: false
+  method.options.budget: 1000
+  method.options.max_feedbacks: 0
+  method.options.stop_at_target: false
   llm.options.start: 1
 groups:
   optimizer:

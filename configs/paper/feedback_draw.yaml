@@ -8,11 +8,11 @@ description: MOPS with 0, 1 and 2 feedback rounds on drawing (5 seeds)
 base: ../experiments/draw_star.yaml
 seeds: [1, 2, 3, 4, 5]
 overrides:
-  run.budget: 1000
+  method.options.budget: 1000
 groups:
   task:
     - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
     - {task.plugin: pentagon, llm.options.transcript: ../../assets/transcripts/draw_pentagon_mops.yaml}
     - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
 axes:
-  run.max_feedbacks: [0, 1, 2]
+  method.options.max_feedbacks: [0, 1, 2]

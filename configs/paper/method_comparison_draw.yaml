@@ -8,9 +8,8 @@
 description: MOPS vs PRoC3S vs CaP on drawing (5 seeds)
 base: ../experiments/draw_star.yaml
 seeds: [1, 2, 3, 4, 5]
-overrides:
-  run.budget: 1000
-  run.max_feedbacks: 2
+# The budget (1000 evaluations per attempt) and the 2 feedback rounds are those of the method presets
+# (configs/method/mops.yaml, proc3s.yaml); CaP has neither.
 groups:
   # one value per task and method: each method replays its own programs
   setting:

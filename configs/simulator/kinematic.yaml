@@ -1,4 +1,2 @@
-description: Kinematic playback; strokes are the ink the pen really left (executed)
+description: Kinematic playback of the planned joint path (traces frames, point-body contacts, no dynamics)
 plugin: kinematic
-options:
-  stroke_source: executed

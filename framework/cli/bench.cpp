@@ -197,7 +197,7 @@ void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   static SolverBench solver_options;
   SolverBench* sb = &solver_options;
   CLI::App* sol = bench->add_subcommand("solver", "A trajectory solver on a benchmark problem (cold solves)");
-  sol->add_option("--problem", sb->problem, "keyframes, push or stroke")->capture_default_str();
+  sol->add_option("--problem", sb->problem, "keyframes, push or surface_line")->capture_default_str();
   sol->add_option("--solver", sb->solver, "Solver plugin")->capture_default_str();
   sol->add_option("--steps", sb->steps, "Time steps (0: the problem's default)")->capture_default_str();
   sol->add_option("--repeats", sb->repeats, "Solves; the median time is reported")->capture_default_str()->check(CLI::PositiveNumber);

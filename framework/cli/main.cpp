@@ -187,8 +187,12 @@ int Validate(const GlobalFlags& flags, const std::string& file, const std::vecto
     return 0;
   }
   const Experiment e = ValidateExperiment(ComposeExperiment(file, overrides), registry);
-  std::cout << "ok: experiment '" << e.settings.name << "' (method " << e.settings.method;
-  for (const auto& [kind, sel] : e.plugins) std::cout << ", " << PluginKindName(kind) << " " << sel.name;
+  std::cout << "ok: experiment '" << e.settings.name << "' (";
+  bool first = true;
+  for (const auto& [kind, sel] : e.plugins) {
+    std::cout << (first ? "" : ", ") << PluginKindName(kind) << " " << sel.name;
+    first = false;
+  }
   std::cout << ") is valid\n";
   if (flags.verbose) std::cout << ToYaml(e.resolved);
   return 0;
@@ -231,6 +235,10 @@ int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std
   const Experiment e = ValidateExperiment(ComposeExperiment(experiment_file, overrides), registry);
   const RunOutcome outcome = RunExperiment(e, registry, RunRequest{out, command_line});
   std::cout << outcome.directory.string() << std::endl;
+  if (outcome.status != "completed") {
+    std::cerr << "error: the run failed: " << outcome.message << " (its record: " << outcome.directory.string() << ")\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -270,7 +278,7 @@ int main(int argc, char** argv) {
 
   std::string kind;
   CLI::App* plugins = app.add_subcommand("plugins", "List every plugin found, by kind, with its library");
-  plugins->add_option("--kind", kind, "Only this kind (llm, optimizer, solver, simulator, environment, task)");
+  plugins->add_option("--kind", kind, "Only this kind (method, llm, optimizer, solver, simulator, environment, task)");
   plugins->callback(guarded([&] { return Plugins(flags, kind); }));
 
   std::string id;

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "commands.hpp"
@@ -11,6 +12,7 @@
 #include "mops/error.hpp"
 #include "mops/log.hpp"
 #include "mops/plan_evaluation.hpp"
+#include "mops/program_search.hpp"
 #include "mops/program.hpp"
 #include "mops/registry.hpp"
 #include "mops/run_record.hpp"
@@ -24,7 +26,7 @@ struct ProgramRun {
   std::string solver = "aula";
   std::string simulator = "kinematic";
   std::string program;
-  std::string method = "mops";
+  ParameterSource parameters = ParameterSource::kInitialGuess;
   std::string state_file;
   std::vector<std::string> skills;
   std::string params;
@@ -140,16 +142,18 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
   Program& program = *loaded.program;
   std::cout << "program: " << r.program << " (defines: ";
   for (std::size_t i = 0; i < program.functions().size(); ++i) std::cout << (i ? ", " : "") << program.functions()[i];
-  std::cout << ")\nmethod: " << r.method << "\n";
+  const bool guess = r.parameters == ParameterSource::kInitialGuess;
+  std::cout << ")\nparameters: "
+            << (guess ? "initial_guess" : r.parameters == ParameterSource::kDomain ? "domain" : "none") << "\n";
   std::vector<double> x;
   ParamPassing passing = ParamPassing::kNone;
-  if (r.method != "cap") {
-    const ProgramParameters p = r.method == "mops" ? program.InitialGuess() : program.Domain();
+  if (r.parameters != ParameterSource::kNone) {
+    const ProgramParameters p = guess ? program.InitialGuess() : program.Domain();
     if (p.error) {
       std::cerr << "error (" << ToString(p.error.kind) << "): " << p.error.message << "\n";
       return 1;
     }
-    passing = r.method == "mops" ? ParamPassing::kPositional : ParamPassing::kKeyword;
+    passing = guess ? ParamPassing::kPositional : ParamPassing::kKeyword;
     x = p.x0;
     if (!r.params.empty()) {
       std::vector<double> given;
@@ -166,7 +170,7 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
       }
       x = given;
     }
-    std::cout << (r.method == "mops" ? "initial guess" : "domain (box centre)") << ": " << program.ParamsToJson(x)
+    std::cout << (guess ? "initial guess" : "domain (box centre)") << ": " << program.ParamsToJson(x)
               << "\ndimension: " << x.size() << "\n";
     for (std::size_t i = 0; i < x.size(); ++i) {
       std::cout << "  " << p.names[i] << " = " << Num(x[i]);
@@ -190,8 +194,8 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
   if (environment && task) {
     auto solver = registry->Create<TrajectorySolver>(r.solver, nullptr, OptionsContext{});
     auto simulator = registry->Create<Simulator>(r.simulator, nullptr, OptionsContext{});
-    const PlanEvaluation e =
-        EvaluatePlan(*environment, *solver, *simulator, *task, plan.actions, environment->InitialScene(), 1e10);
+    const PlanEvaluation e = EvaluatePlan(PlanPipeline{*environment, *solver, *simulator, *task}, plan.actions,
+                                          environment->InitialScene(), 1e10);
     std::cout << "cost: " << Num(e.cost.total) << " (target " << Num(task->SuccessTarget()) << ")";
     if (!e.cost.note.empty()) std::cout << " — " << e.cost.note;
     std::cout << "\n";
@@ -215,9 +219,15 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
   run->add_option("--task", options.task, "Task plugin of that environment: the plan is executed and scored");
   run->add_option("--solver", options.solver, "Solver plugin used with --task")->capture_default_str();
   run->add_option("--simulator", options.simulator, "Simulator plugin used with --task")->capture_default_str();
-  run->add_option("--method", options.method, "mops (gen_initial_guess), proc3s (gen_domain) or cap (gen_plan only)")
-      ->check(CLI::IsMember({"mops", "proc3s", "cap"}))
-      ->capture_default_str();
+  // The program's parameters, as each method reads them (by the method's name, or by what it reads).
+  const std::map<std::string, ParameterSource> sources = {
+      {"initial_guess", ParameterSource::kInitialGuess}, {"domain", ParameterSource::kDomain},
+      {"none", ParameterSource::kNone},  {"mops", ParameterSource::kInitialGuess},
+      {"proc3s", ParameterSource::kDomain}, {"cap", ParameterSource::kNone}};
+  run->add_option("--parameters,--method", options.parameters,
+                  "initial_guess (as mops: gen_initial_guess), domain (as proc3s: gen_domain) or none (as cap: "
+                  "gen_plan only)")
+      ->transform(CLI::CheckedTransformer(sources));
   run->add_option("--state", options.state_file,
                   "YAML state: class (DrawState, PushState) and frames [{name, x_pos, y_pos, z_pos, size, color}]")
       ->check(CLI::ExistingFile);

@@ -83,7 +83,7 @@ class OpenAi final : public LlmBackend {
   }
 
  protected:
-  void DoComplete(const Conversation& conversation, LlmReply* reply) override {
+  void DoComplete(const Conversation& conversation, const StopCondition& stop, LlmReply* reply) override {
     const char* key_env = std::getenv(options_.api_key_env.c_str());
     const std::string key = key_env ? key_env : "";
     const std::string url = options_.base_url + "/chat/completions";
@@ -93,18 +93,20 @@ class OpenAi final : public LlmBackend {
       std::string response;
       std::optional<double> retry_after;
       long code = 0;
-      const CURLcode rc = Post(url, key, body, &response, &retry_after, &code);
+      const CURLcode rc = Post(url, key, body, std::min(options_.timeout_s, stop.SecondsLeft()), &response, &retry_after, &code);
       const bool retries_left = attempt < options_.max_retries;
       if (rc == CURLE_OPERATION_TIMEDOUT) {
         reply->status = LlmStatus::kTimeout;
-        reply->error = "no complete reply from " + url + " within timeout_s = " + Num(options_.timeout_s) + " s";
+        reply->error = stop.StopRequested()
+                           ? "no complete reply from " + url + " before the run's time limit"
+                           : "no complete reply from " + url + " within timeout_s = " + Num(options_.timeout_s) + " s";
         return;
       }
       if (rc != CURLE_OK) {
         reply->status = LlmStatus::kServerError;
         reply->error = "cannot reach " + url + ": " + curl_easy_strerror(rc);
         if (!retries_left) return;
-        Sleep(wait, std::nullopt, reply->error, attempt);
+        if (!Sleep(wait, std::nullopt, reply->error, attempt, stop)) return;
         wait = std::min(wait * 2, options_.backoff_max_s);
         continue;
       }
@@ -115,7 +117,7 @@ class OpenAi final : public LlmBackend {
           reply->error += " (gave up after " + std::to_string(attempt + 1) + " attempts)";
           return;
         }
-        Sleep(wait, retry_after, reply->error, attempt);
+        if (!Sleep(wait, retry_after, reply->error, attempt, stop)) return;
         wait = std::min(wait * 2, options_.backoff_max_s);
         continue;
       }
@@ -157,8 +159,8 @@ class OpenAi final : public LlmBackend {
     return body.dump();
   }
 
-  CURLcode Post(const std::string& url, const std::string& key, const std::string& body, std::string* response,
-                std::optional<double>* retry_after, long* code) const {
+  CURLcode Post(const std::string& url, const std::string& key, const std::string& body, double timeout_s,
+                std::string* response, std::optional<double>* retry_after, long* code) const {
     CURL* curl = curl_easy_init();
     if (curl == nullptr) return CURLE_FAILED_INIT;
     curl_slist* headers = curl_slist_append(nullptr, "Content-Type: application/json");
@@ -176,7 +178,7 @@ class OpenAi final : public LlmBackend {
     curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, OnHeader);
     curl_easy_setopt(curl, CURLOPT_HEADERDATA, retry_after);
     curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(options_.connect_timeout_s * 1000));
-    curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options_.timeout_s * 1000));
+    curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, std::max(1L, static_cast<long>(timeout_s * 1000)));
     curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // thread-safe timeouts
     const CURLcode rc = curl_easy_perform(curl);
     curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, code);
@@ -209,11 +211,23 @@ class OpenAi final : public LlmBackend {
     return Redact(text.empty() ? std::string("(empty body)") : text, key);
   }
 
-  void Sleep(double wait, std::optional<double> retry_after, const std::string& why, int attempt) const {
-    const double seconds = retry_after ? std::max(0.0, *retry_after) : wait;
+  // Waits before a retry: the server's Retry-After, never more than backoff_max_s; false (and no
+  // retry) when the stop condition fires first.
+  bool Sleep(double wait, std::optional<double> retry_after, const std::string& why, int attempt,
+             const StopCondition& stop) const {
+    const double seconds = std::min(retry_after ? std::max(0.0, *retry_after) : wait, options_.backoff_max_s);
+    if (seconds >= stop.SecondsLeft()) return false;
     LogWarning("openai: " + why + "; retry " + std::to_string(attempt + 1) + "/" +
                std::to_string(options_.max_retries) + " in " + Num(seconds) + " s");
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point until =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    while (Clock::now() < until) {
+      if (stop.StopRequested()) return false;
+      const Clock::duration left = until - Clock::now();
+      std::this_thread::sleep_for(std::min<Clock::duration>(std::chrono::milliseconds(50), left));
+    }
+    return true;
   }
 
   void Parse(const std::string& response, const std::string& key, LlmReply* reply) const {

@@ -72,7 +72,7 @@ class Replay final : public LlmBackend {
   }
 
  protected:
-  void DoComplete(const Conversation& conversation, LlmReply* reply) override {
+  void DoComplete(const Conversation& conversation, const StopCondition&, LlmReply* reply) override {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::size_t k = next_++;
     if (k >= entries_.size()) {

@@ -4,7 +4,7 @@
 // (optimizer.hpp), mops::TrajectorySolver (trajectory_solver.hpp), mops::Simulator (simulator.hpp),
 // mops::Environment (environment.hpp) or mops::LlmBackend (llm_backend.hpp), write its Do… hooks, and
 // register with MOPS_PLUGIN(Interface, "name", "description", Class, Options).
-#include <mops/simulator.hpp>  // mops::Rollout: what the simulation produced (strokes, body poses)
+#include <mops/draw/task.hpp>  // mops::draw::StrokeTask: a task over the strokes the camera saw (SDK mops::draw)
 #include <mops/task.hpp>       // mops::Task, mops::CostReport, MOPS_TASK_PLUGIN
 
 namespace my_tasks {
@@ -22,7 +22,9 @@ struct MyTaskOptions {
   }
 };
 
-class MyTask final : public mops::Task {
+// A drawing task derives from mops::draw::StrokeTask (a task of another environment derives from
+// mops::Task and reads that environment's outcome type from its SDK).
+class MyTask final : public mops::draw::StrokeTask {
  public:
   // The host constructs the plugin from its parsed options.
   explicit MyTask(const MyTaskOptions& options) : options_(options) {}
@@ -34,10 +36,11 @@ class MyTask final : public mops::Task {
   double SuccessTarget() const override { return options_.target; }
 
  protected:
-  // The cost of one rollout. Called from several threads at once: keep it free of shared state.
-  // Name the terms: they go to evaluations.csv, result.json and the LLM's feedback.
-  void DoCost(const mops::Rollout& rollout, mops::CostReport* report) const override {
-    const double missing = std::abs(static_cast<double>(rollout.strokes.size()) - options_.lines);
+  // The cost of one drawing (its strokes: start point and vector in camera pixels). Called from
+  // several threads at once: keep it free of shared state. Name the terms: they go to
+  // evaluations.csv, result.json and the LLM's feedback.
+  void ScoreStrokes(const std::vector<mops::draw::Stroke>& strokes, mops::CostReport* report) const override {
+    const double missing = std::abs(static_cast<double>(strokes.size()) - options_.lines);
     report->terms.emplace_back("line_count", 100 * missing);
     report->total = 100 * missing;
   }

@@ -36,7 +36,7 @@ TEST_P(ShippedConfig, Validates) {
         EXPECT_TRUE(entry.key == "plugin" || entry.key == "options" || entry.key == "description") << entry.key;
       }
       const PluginEntry& e = BuiltinRegistry().Find(*KindOfGroup(group), plugin->scalar());
-      e.info->resolve(root.Find("options"), OptionsContext{group + ".options", group + "/" + plugin->scalar(), {}});
+      e.info->parse(root.Find("options"), OptionsContext{group + ".options", group + "/" + plugin->scalar(), {}});
     } else {
       ValidateExperiment(ComposeExperiment(file, {}), BuiltinRegistry());
     }

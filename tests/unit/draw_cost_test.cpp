@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "draw_geometry.hpp"
+#include "mops/draw/geometry.hpp"
 #include "mops/task.hpp"
 
 namespace mops::draw {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "draw_skill.hpp"
+#include "mops/draw/skill.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "test_support.hpp"
 

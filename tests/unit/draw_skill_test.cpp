@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "draw_skill.hpp"
+#include "mops/draw/skill.hpp"
 #include "mops/benchmark_problems.hpp"
 #include "mops/config_node.hpp"
 #include "mops/trajectory_solver.hpp"

@@ -1,6 +1,6 @@
 // Task 'hash' of the drawing domain (shared/reference/mops-reference.md §2.3), with the parallelism
 // angle difference wrapped modulo pi; reference_compat reproduces the reference's unwrapped one.
-#include "draw_task.hpp"
+#include "mops/draw/task.hpp"
 
 namespace mops::draw {
 namespace {

@@ -1,5 +1,5 @@
 // Task 'pentagon' of the drawing domain (shared/reference/mops-reference.md §2.2).
-#include "draw_task.hpp"
+#include "mops/draw/task.hpp"
 
 namespace mops::draw {
 namespace {

@@ -1,9 +1,10 @@
 // A domain (drawing, pushing): its scene, the skills it offers the LLM, the state programs see, its
-// prompt templates, and how a plan of actions compiles into trajectory problems.
+// prompt templates, how a plan of actions compiles into trajectory problems, and what a rollout
+// means for its tasks (the typed Outcome its SDK defines).
 #pragma once
 
 #include <filesystem>
-#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,9 @@
 #include "mops/plugin.hpp"
 #include "mops/program.hpp"
 #include "mops/scene.hpp"
+#include "mops/simulator.hpp"
 #include "mops/trajectory_problem.hpp"
+#include "mops/trajectory_solver.hpp"
 
 namespace mops {
 
@@ -22,18 +25,49 @@ struct SkillInfo {
   std::string description;
 };
 
-/// A part of a compiled plan: the trajectory problem of one action, posed from the configuration
-/// the previous part ended in (so parts are solved one after the other).
-struct CompiledSegment {
-  int action = 0;
-  std::function<TrajectoryProblem(const Eigen::VectorXd& q_start)> make;
+/// Where a segment's motion starts.
+enum class SegmentStart {
+  kSimulated,  ///< the robot where the simulation of the previous segment left it (the scene's q first)
+  kPlanned,    ///< the planned end of the previous segment (open loop)
 };
 
-/// Result of compiling a plan: its segments, or a precise reason it cannot be executed.
+/// A part of a compiled plan: the trajectory problem of (part of) one action. The host sets the
+/// problem's start (TrajectoryProblem::set_q_start) before solving it, then simulates the solution
+/// from the state the previous segment left, so solving and simulating interleave.
+struct Segment {
+  int action = 0;  ///< index of the plan action it carries out
+  TrajectoryProblem problem;
+  SegmentStart start = SegmentStart::kSimulated;
+};
+
+/// Result of compiling a plan: its segments and what the simulator must report, or a precise
+/// reason the plan cannot be executed.
 struct CompileResult {
   bool ok = false;
   std::string error;  ///< names the action (index and name) and the offending parameter
-  std::vector<CompiledSegment> segments;
+  std::vector<Segment> segments;
+  Observation observe;
+};
+
+/// What the host executed: the plan, and for each action the steps of the rollout that carry it
+/// out and how its solve ended (an action whose solve failed was not carried out).
+struct PlanExecution {
+  std::vector<Action> actions;
+  std::vector<std::pair<int, int>> steps;  ///< per action: first and last step (-1, -1: not executed)
+  std::vector<SolveStatus> statuses;       ///< per action (kNotSet: not attempted)
+  bool Feasible(std::size_t action) const {
+    return action < statuses.size() && statuses[action] == SolveStatus::kConverged;
+  }
+};
+
+/// What an environment makes of a rollout: the value its tasks score (draw: the strokes the camera
+/// saw; push: where the blocks went). Each environment defines its own in its SDK; the host only
+/// keeps it, writes it to result.json and hands it back to the task and the environment.
+class Outcome {
+ public:
+  virtual ~Outcome();
+  /// The outcome as the text of one JSON value (result.json's "outcome").
+  virtual std::string ToJson() const = 0;
 };
 
 /// Every method is const and thread-safe (evaluations run in parallel).
@@ -52,11 +86,22 @@ class Environment : public PluginObject {
   /// Names of the skills.
   std::vector<std::string> SkillNames() const;
 
-  /// Compiles `actions`. The base rejects unknown action names; the plugin checks parameters.
+  /// Compiles `actions` into segments. The base rejects unknown action names and checks that
+  /// every segment names an action of the plan; the plugin checks parameters.
   CompileResult Compile(const std::vector<Action>& actions, const Scene& scene) const;
+
+  /// What `rollout` (simulated from `scene` with the observation Compile asked for) means for
+  /// this environment's tasks. Never null; throws only for misuse.
+  std::shared_ptr<const Outcome> Interpret(const Scene& scene, const PlanExecution& plan, const Rollout& rollout) const;
+
+  /// Writes a picture of `outcome` as PNG (for people and for vision-model feedback). Returns false
+  /// when this environment draws no pictures; throws Error when the file cannot be written.
+  virtual bool Render(const Scene& scene, const Outcome& outcome, const std::filesystem::path& png) const;
 
  protected:
   virtual void DoCompile(const std::vector<Action>& actions, const Scene& scene, CompileResult* result) const = 0;
+  virtual std::shared_ptr<const Outcome> DoInterpret(const Scene& scene, const PlanExecution& plan,
+                                                     const Rollout& rollout) const = 0;
 };
 
 template <>

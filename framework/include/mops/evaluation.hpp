@@ -6,25 +6,45 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mops/optimizer.hpp"
+#include "mops/stop.hpp"
 
 namespace mops {
 
-/// One candidate's cost. `index` is the candidate's global evaluation number (0-based), so an
-/// objective that needs randomness can derive it from the index and stay independent of threads.
-/// It may throw: the engine records the error and uses the penalty.
-using ObjectiveFunction = std::function<double(const std::vector<double>& x, std::int64_t index)>;
+class Outcome;  // mops/environment.hpp
+class Scene;    // mops/scene.hpp
 
-struct EvaluationRecord {
-  std::int64_t index = 0;
+/// Everything one evaluation produced, as one value (the best one is kept, never recomputed).
+/// A plain objective fills index, x, value, ok, error and seconds; a plan evaluation the rest.
+struct Evaluation {
+  std::int64_t index = 0;  ///< the candidate's global evaluation number (0-based)
   std::vector<double> x;
-  double value = 0;    ///< what the optimiser was told (the penalty when !ok)
-  bool ok = true;
-  std::string error;   ///< why it failed (exception message, "NaN")
-  double seconds = 0;
+  double value = 0;        ///< what the optimiser was told (the penalty when !ok)
+  bool ok = true;          ///< false: the objective failed (exception, NaN, program error)
+  std::string error;       ///< why it failed, or why the plan could not be scored normally
+  double seconds = 0;      ///< wall time of the whole evaluation
+
+  std::vector<std::pair<std::string, double>> terms;  ///< the task's cost terms
+  std::string note;                                   ///< the task's note (an early-exit constant)
+  std::string solve_status;                           ///< worst solve status of the segments ("" none)
+  double violation = 0;                               ///< max constraint violation of the solves
+  double program_s = 0, compile_s = 0, solve_s = 0, simulate_s = 0, cost_s = 0;
+  std::shared_ptr<const Outcome> outcome;   ///< the environment's outcome; null when nothing ran
+  std::shared_ptr<const Scene> final_scene; ///< the scene after the rollout; null when nothing ran
 };
+
+/// One candidate's evaluation. `index` is the candidate's global evaluation number, so an
+/// objective that needs randomness can derive it from the index and stay independent of threads.
+/// It may throw: the engine records the error and uses the penalty. The engine sets index, x and
+/// seconds itself.
+using EvaluationFunction = std::function<Evaluation(const std::vector<double>& x, std::int64_t index)>;
+/// A plain objective: the cost only.
+using ObjectiveFunction = std::function<double(const std::vector<double>& x, std::int64_t index)>;
+/// The evaluation function of a plain objective.
+EvaluationFunction FromObjective(ObjectiveFunction objective);
 
 /// A fixed pool of evaluation threads. Results never depend on the number of workers.
 class ParallelEvaluator {
@@ -40,8 +60,8 @@ class ParallelEvaluator {
 
   /// Evaluates xs[i] as evaluation `first_index + i`, in parallel; returns the records in order.
   /// An exception or a NaN becomes `penalty` with the error recorded.
-  std::vector<EvaluationRecord> Evaluate(const std::vector<std::vector<double>>& xs, std::int64_t first_index,
-                                         const ObjectiveFunction& objective, double penalty);
+  std::vector<Evaluation> Evaluate(const std::vector<std::vector<double>>& xs, std::int64_t first_index,
+                                   const EvaluationFunction& evaluate, double penalty);
 
  private:
   struct Pool;
@@ -51,6 +71,8 @@ class ParallelEvaluator {
 
 struct MinimizeResult {
   Optimizer::Candidate best;
+  Evaluation best_evaluation;  ///< the first evaluation with the lowest value (what `best` is)
+  bool has_best = false;       ///< false only when nothing was evaluated
   std::vector<StopReason> stop_reasons;
   std::int64_t evaluations = 0;
   std::int64_t failures = 0;
@@ -59,10 +81,16 @@ struct MinimizeResult {
 };
 
 /// Called after every batch with its records (for progress, logs and evaluations.csv).
-using BatchCallback = std::function<void(const std::vector<EvaluationRecord>& batch, const Optimizer& optimizer)>;
+using BatchCallback = std::function<void(const std::vector<Evaluation>& batch, const Optimizer& optimizer)>;
 
-/// Initialize, then ask/evaluate/tell until the optimiser stops.
+/// Initialize, then ask/evaluate/tell until the optimiser stops or `stop` fires (checked between
+/// batches; the stop reason is then "stopped").
+MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const EvaluationFunction& evaluate,
+                        ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {},
+                        const StopCondition& stop = {});
+/// The same for a plain objective.
 MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const ObjectiveFunction& objective,
-                        ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {});
+                        ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {},
+                        const StopCondition& stop = {});
 
 }  // namespace mops

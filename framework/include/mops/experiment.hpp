@@ -1,8 +1,8 @@
 // Experiments: Hydra-style composition (config groups + experiment deltas + command-line
 // overrides), strict validation against the plugins' schemas, and sweeps.
 //
-//   configs/<group>/<preset>.yaml   plugin: cmaes            (group = llm, optimizer, solver,
-//                                   options: {sigma0: 0.01}   simulator, environment, task)
+//   configs/<group>/<preset>.yaml   plugin: cmaes            (group = method, llm, optimizer,
+//                                   options: {sigma0: 0.01}   solver, simulator, environment, task)
 //   configs/experiments/x.yaml      defaults: {optimizer: cmaes}
 //                                   seed: 1
 //                                   optimizer: {options: {sigma0: 0.05}}
@@ -20,6 +20,7 @@
 #include "mops/config_node.hpp"
 #include "mops/options.hpp"
 #include "mops/plugin.hpp"
+#include "mops/registry.hpp"
 
 namespace mops {
 
@@ -67,25 +68,16 @@ struct ComposedConfig {
 ComposedConfig ComposeExperiment(const std::filesystem::path& file,
                                  const std::vector<Override>& overrides);
 
-/// Settings of the built-in benchmark objectives (method `bbo`).
-struct BenchmarkSettings {
-  std::string function = "sphere";
-  int dimension = 10;
-  double x0 = 3.0;
-  std::optional<double> target;
-  static void Declare(OptionsDeclaration<BenchmarkSettings>& d);
-};
-
-/// How the host runs an experiment.
+/// How the host runs an experiment, whatever the method: threads, the penalty of a failed
+/// evaluation, and the limits of the untrusted program and of each long call.
 struct RunSettings {
-  std::int64_t budget = 1000;  ///< evaluations per optimisation (per attempt)
   int workers = 0;             ///< evaluation threads; 0 = one per core
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
-  int max_feedbacks = 2;       ///< LLM attempts after the first (the paper: 2, i.e. 3 prompts)
-  std::optional<double> target;  ///< success threshold (null: the task's own)
-  bool stop_at_target = true;    ///< false: every optimisation spends its whole budget
-  double program_cpu_s = 2.0;    ///< CPU limit of one program call
+  double program_cpu_s = 2.0;  ///< CPU limit of one program call
   std::int64_t program_memory_mb = 1024;
+  double solve_time_s = 10;    ///< wall-time limit of one trajectory solve
+  std::optional<double> simulate_time_s;  ///< wall-time limit of one simulation (null: none)
+  std::optional<double> time_limit_s;     ///< wall-time limit of the whole run (null: none)
   static void Declare(OptionsDeclaration<RunSettings>& d);
 };
 
@@ -94,42 +86,29 @@ struct ExperimentSettings {
   std::string name;
   std::string description;
   std::int64_t seed = 0;
-  std::string method = "bbo";
   RunSettings run;
-  BenchmarkSettings benchmark;
   static void Declare(OptionsDeclaration<ExperimentSettings>& d);
-};
-
-/// A plugin picked by an experiment.
-struct PluginSelection {
-  PluginKind kind = PluginKind::kTask;
-  std::string name;
-  ConfigNode options;  ///< resolved: every option, defaults included
-  ConfigNode given;    ///< as composed (what the factory is called with)
-  SourceLocation where;
-  std::filesystem::path library;
-  std::string fingerprint;
 };
 
 /// A composed and fully validated experiment.
 struct Experiment {
   ComposedConfig composed;
   ExperimentSettings settings;
-  std::map<PluginKind, PluginSelection> plugins;
+  std::map<PluginKind, PluginSelection> plugins;  ///< the method and every kind it needs
   ConfigNode resolved;  ///< the composed config with every plugin's options complete
 
   const PluginSelection* Plugin(PluginKind kind) const;
+  /// The method plugin's name.
+  const std::string& method() const;
 };
 
-/// Which plugin sections a method needs.
-std::vector<PluginKind> RequiredPlugins(std::string_view method);
-/// The methods `mops run` can run.
-const std::vector<std::string>& Methods();
+/// The method an experiment without a `method` section runs (an optimiser on a test function).
+inline constexpr const char* kDefaultMethod = "bbo";
 
 /// Checks every key of the composed config: settings against their schema, each plugin section
-/// (`plugin` + `options`) against the registry and the plugin's schema, the sections the method
-/// needs, and that a task belongs to the chosen environment. Throws ConfigError with every
-/// problem found.
+/// (`plugin` + `options`) against the registry and the plugin's schema (parsing the options once,
+/// for good), the sections the method needs (Method::Needs), and that a task belongs to the chosen
+/// environment. Throws ConfigError with every problem found.
 Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& registry);
 
 /// A sweep: a base experiment, axes of overrides (crossed or zipped) and seeds.
@@ -137,14 +116,14 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
 ///   base: ../experiments/bbo_rosenbrock.yaml   # relative to the sweep file
 ///   mode: cross                                # or zip
 ///   seeds: [1, 2, 3]
-///   overrides: {run.budget: 500}              # every run (not part of the labels)
+///   overrides: {method.options.budget: 500}   # every run (not part of the labels)
 ///   groups:                                    # axes whose values set several keys together
 ///     task:
 ///       - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
 ///       - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
 ///   axes:
 ///     optimizer: [cmaes, hill_climbing]
-///     benchmark.dimension: [10, 20]
+///     method.options.dimension: [10, 20]
 ///
 /// Groups come first, then axes, each in file order. A group value is labelled by its choices: its
 /// one-segment keys ("method=mops") and plugin picks ("task.plugin: star" gives "task=star"), or by
@@ -152,7 +131,7 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
 struct SweepRun {
   int index = 0;
   std::vector<Override> overrides;  ///< the sweep's fixed overrides, axis values, then seed
-  std::string label;                ///< "optimizer=cmaes,benchmark.dimension=10,seed=1"
+  std::string label;                ///< "optimizer=cmaes,method.options.dimension=10,seed=1"
 };
 
 struct Sweep {

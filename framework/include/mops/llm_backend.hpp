@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mops/plugin.hpp"
+#include "mops/stop.hpp"
 
 namespace mops {
 
@@ -54,11 +55,13 @@ struct LlmReply {
 /// writes DoComplete. Complete is not required to be thread-safe.
 class LlmBackend : public PluginObject {
  public:
-  /// Throws UsageError for an empty conversation or a message with an unknown role.
-  LlmReply Complete(const Conversation& conversation);
+  /// Throws UsageError for an empty conversation or a message with an unknown role. A request is
+  /// not started once `stop` has fired (kTimeout), and a backend ends waits and retries when it
+  /// fires.
+  LlmReply Complete(const Conversation& conversation, const StopCondition& stop = {});
 
  protected:
-  virtual void DoComplete(const Conversation& conversation, LlmReply* reply) = 0;
+  virtual void DoComplete(const Conversation& conversation, const StopCondition& stop, LlmReply* reply) = 0;
 };
 
 template <>

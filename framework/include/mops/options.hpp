@@ -6,10 +6,11 @@
 //
 //   struct MyOptions {
 //     double sigma0 = 0.1;
-//     std::string mode = "fast";
+//     enum class Mode { kFast, kExact } mode = Mode::kFast;
 //     static void Declare(mops::OptionsDeclaration<MyOptions>& d) {
 //       d.Add("sigma0", &MyOptions::sigma0, "Initial step size.").Above(0);
-//       d.Add("mode", &MyOptions::mode, "Speed/accuracy trade-off.").OneOf({"fast", "exact"});
+//       d.Add("mode", &MyOptions::mode, {{"fast", Mode::kFast}, {"exact", Mode::kExact}},
+//             "Speed/accuracy trade-off.");   // a choice, read into an enum
 //     }
 //   };
 #pragma once
@@ -211,7 +212,42 @@ class OptionsDeclaration {
   /// Declares option `name` stored in `member`. Supported member types: bool, int, int64_t,
   /// double, std::string, std::filesystem::path, vectors of double/int/string, std::optional of a scalar type (null =
   /// unset), and a nested struct with its own `Declare` (a section).
+  /// Declares a choice option stored as an enum: the schema lists the names, the parser accepts only
+  /// them (suggesting the closest), the writer records the name.
+  template <class E>
+    requires std::is_enum_v<E>
+  Field Add(std::string name, E T::*member, std::vector<std::pair<std::string, E>> names, std::string description) {
+    OptionSpec spec;
+    spec.name = std::move(name);
+    spec.description = std::move(description);
+    spec.type = OptionType::kString;
+    for (const auto& [text, value] : names) spec.choices.push_back(text);
+    auto table = std::make_shared<const std::vector<std::pair<std::string, E>>>(std::move(names));
+    detail::FieldBinding binding;
+    binding.read = [member, table](void* obj, const ConfigNode& node, const OptionSpec& spec, const OptionsContext& ctx,
+                                   detail::Diagnostics& out) {
+      std::string text;
+      const std::size_t before = out.size();
+      detail::ReadValue(node, spec, ctx, out, &text);
+      if (out.size() != before) return;
+      for (const auto& [n, v] : *table) {
+        if (n == text) static_cast<T*>(obj)->*member = v;
+      }
+    };
+    binding.write = [member, table](const void* obj) {
+      const E v = static_cast<const T*>(obj)->*member;
+      for (const auto& [n, value] : *table) {
+        if (value == v) return detail::WriteValue(n);
+      }
+      return detail::WriteValue(std::string("?"));
+    };
+    bound_->schema->fields.push_back(std::move(spec));
+    bound_->bindings.push_back(std::move(binding));
+    return Field(&bound_->schema->fields.back());
+  }
+
   template <class V>
+    requires(!std::is_enum_v<V>)
   Field Add(std::string name, V T::*member, std::string description) {
     OptionSpec spec;
     spec.name = std::move(name);

@@ -1,22 +1,39 @@
-// One evaluation of a plan, the unit of work of the optimisers: compile the actions, solve their
-// trajectory segments one after the other, simulate, and score.
+// One evaluation of a plan, the unit of work of the optimisers: compile the actions, then per
+// segment solve its trajectory problem from where the robot is and simulate the solution from the
+// state the previous segment left; interpret the rollout into the environment's outcome; score it.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mops/environment.hpp"
+#include "mops/evaluation.hpp"
 #include "mops/simulator.hpp"
+#include "mops/stop.hpp"
 #include "mops/task.hpp"
 #include "mops/trajectory_solver.hpp"
 
 namespace mops {
 
+/// The plugins one plan evaluation runs through.
+struct PlanPipeline {
+  const Environment& environment;
+  const TrajectorySolver& solver;
+  const Simulator& simulator;
+  const Task& task;
+  /// Per-call limits (s); infinite means only the run's stop condition applies.
+  double solve_time_s = INFINITY;
+  double simulate_time_s = INFINITY;
+};
+
 struct PlanEvaluation {
   CompileResult compile;
   PlanExecution execution;
   Trajectory trajectory;  ///< the segments that were solved, one after the other
-  Rollout rollout;
+  Rollout rollout;        ///< their simulations, appended
+  std::shared_ptr<const Outcome> outcome;
+  std::shared_ptr<const Scene> final_scene;
   CostReport cost;
   SolveStatus worst_status = SolveStatus::kConverged;  ///< of the segments attempted
   double max_violation = 0;
@@ -24,12 +41,14 @@ struct PlanEvaluation {
   std::string error;  ///< why the plan could not be scored normally ("" when it was)
 };
 
-/// Runs the pipeline from `scene`. A segment whose solve does not converge stops the execution (the
-/// later actions are not attempted, as in the reference); the simulator and the task then see what
-/// was executed. A plan that does not compile gets no rollout and `error` says why; `cost.total` is
-/// then `compile_failure_cost`.
-PlanEvaluation EvaluatePlan(const Environment& environment, const TrajectorySolver& solver, const Simulator& simulator,
-                            const Task& task, const std::vector<Action>& actions, const Scene& scene,
-                            double compile_failure_cost);
+/// Runs the pipeline from `scene`. A segment whose solve does not converge, or whose simulation
+/// fails, stops the execution (the later actions are not attempted, as in the reference); the
+/// environment and the task then see what was executed. A plan that does not compile gets no
+/// rollout or outcome, `error` says why and `cost.total` is `compile_failure_cost`.
+PlanEvaluation EvaluatePlan(const PlanPipeline& pipeline, const std::vector<Action>& actions, const Scene& scene,
+                            double compile_failure_cost, const StopCondition& stop = {});
+
+/// The Evaluation value of a plan evaluation (its cost, terms, statuses, timings and outcome).
+Evaluation ToEvaluation(const PlanEvaluation& plan);
 
 }  // namespace mops

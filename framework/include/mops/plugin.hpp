@@ -30,13 +30,13 @@
 namespace mops {
 
 /// Bumped whenever an interface, PluginInfo or a value type crossing the plugin boundary changes.
-inline constexpr std::uint32_t kPluginApiVersion = 4;
+inline constexpr std::uint32_t kPluginApiVersion = 5;
 /// "MOPS" in ASCII: tells a mops plugin header from random memory.
 inline constexpr std::uint32_t kPluginMagic = 0x4D4F5053u;
 
-enum class PluginKind { kLlm, kOptimizer, kSolver, kSimulator, kEnvironment, kTask };
+enum class PluginKind { kMethod, kLlm, kOptimizer, kSolver, kSimulator, kEnvironment, kTask };
 
-/// "llm", "optimizer", "solver", "simulator", "environment", "task".
+/// "method", "llm", "optimizer", "solver", "simulator", "environment", "task".
 std::string_view PluginKindName(PluginKind kind);
 /// Inverse of PluginKindName.
 std::optional<PluginKind> ParsePluginKind(std::string_view name);
@@ -49,6 +49,13 @@ class PluginObject {
   virtual ~PluginObject() = default;
 };
 
+/// A plugin's options after parsing: the typed struct (owned by the plugin's code, so keep the
+/// plugin's library loaded while it lives) and the same options as a complete map for records.
+struct ParsedOptions {
+  std::shared_ptr<const void> value;
+  ConfigNode resolved;
+};
+
 /// Everything the host knows about one plugin. Lives in the plugin's static storage.
 struct PluginInfo {
   PluginKind kind = PluginKind::kTask;
@@ -56,12 +63,12 @@ struct PluginInfo {
   std::string description;
   std::string environment;  ///< tasks only: the environment plugin this task belongs to
   const OptionsSchema* schema = nullptr;
-  /// Parses `options` strictly and returns them complete (defaults filled in). Throws ConfigError.
-  std::function<ConfigNode(const ConfigNode* options, const OptionsContext& ctx)> resolve;
-  /// Parses `options` and constructs the plugin object. Throws ConfigError or anything the
-  /// constructor throws.
-  std::function<std::unique_ptr<PluginObject>(const ConfigNode* options, const OptionsContext& ctx)>
-      create;
+  /// Parses `options` strictly (once): the typed struct and the complete map (defaults filled in).
+  /// Throws ConfigError.
+  std::function<ParsedOptions(const ConfigNode* options, const OptionsContext& ctx)> parse;
+  /// Constructs the plugin object from options made by `parse`. Throws anything the constructor
+  /// throws.
+  std::function<std::unique_ptr<PluginObject>(const ParsedOptions& options)> create;
 };
 
 /// Fixed-layout header exported by every plugin (never reorder or change these fields).
@@ -112,12 +119,13 @@ PluginInfo MakePluginInfo(const char* name, const char* description, const char*
   info.description = description;
   info.environment = environment;
   info.schema = &SchemaOf<Options>();
-  info.resolve = [](const ConfigNode* node, const OptionsContext& ctx) {
-    return OptionsToNode(ParseOptions<Options>(node, ctx));
+  info.parse = [](const ConfigNode* node, const OptionsContext& ctx) {
+    auto options = std::make_shared<const Options>(ParseOptions<Options>(node, ctx));
+    ConfigNode resolved = OptionsToNode(*options);
+    return ParsedOptions{std::move(options), std::move(resolved)};
   };
-  info.create = [](const ConfigNode* node, const OptionsContext& ctx) -> std::unique_ptr<PluginObject> {
-    const Options options = ParseOptions<Options>(node, ctx);
-    return std::make_unique<Impl>(options);
+  info.create = [](const ParsedOptions& options) -> std::unique_ptr<PluginObject> {
+    return std::make_unique<Impl>(*static_cast<const Options*>(options.value.get()));
   };
   return info;
 }

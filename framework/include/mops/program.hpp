@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mops/action.hpp"
+#include "mops/stop.hpp"
 
 namespace mops {
 
@@ -118,11 +119,12 @@ class Program {
   const ProgramSpec& spec() const;
 
   /// MOPS: calls gen_initial_guess(state), flattens its dict and checks gen_plan can take it.
-  ProgramParameters InitialGuess();
+  /// Every call ends at its CPU and wall limits or when `stop` fires, whichever comes first.
+  ProgramParameters InitialGuess(const StopCondition& stop = {});
   /// PRoC3S: calls gen_domain(state) and turns its samplers into a box.
-  ProgramParameters Domain();
+  ProgramParameters Domain(const StopCondition& stop = {});
   /// Calls gen_plan with x mapped back through the last InitialGuess/Domain (ignored for kNone).
-  PlanResult Plan(const std::vector<double>& x, ParamPassing passing);
+  PlanResult Plan(const std::vector<double>& x, ParamPassing passing, const StopCondition& stop = {});
 
   /// The program's structure of `x`, as JSON (e.g. {"pos_x": 0.32, "point_offsets": [[0, 0], …]}).
   std::string ParamsToJson(const std::vector<double>& x) const;

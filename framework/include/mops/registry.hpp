@@ -46,6 +46,19 @@ struct LoadProblem {
   std::string message;
 };
 
+/// A plugin picked by an experiment, with its options parsed once at validation.
+struct PluginSelection {
+  PluginKind kind = PluginKind::kTask;
+  std::string name;
+  std::shared_ptr<void> library;  ///< keeps the plugin's code (and the options' destructor) loaded
+  ParsedOptions parsed;           ///< the typed options and their complete map
+  ConfigNode given;               ///< the options as composed
+  SourceLocation where;
+  std::filesystem::path library_path;
+  std::string fingerprint;
+  const ConfigNode& options() const { return parsed.resolved; }
+};
+
 class PluginRegistry {
  public:
   /// Directories scanned by default: those in $MOPS_PLUGIN_PATH (colon-separated, first), then
@@ -82,16 +95,25 @@ class PluginRegistry {
   PluginPtr<Interface> Create(std::string_view name, const ConfigNode* options,
                               const OptionsContext& ctx) const {
     const PluginEntry& entry = Find(PluginKindOf<Interface>::value, name);
-    std::unique_ptr<PluginObject> object = CreateObject(entry, options, ctx);
+    return Typed<Interface>(entry, CreateObject(entry, entry.info->parse(options, ctx)));
+  }
+
+  /// Makes the plugin an experiment selected, from the options validation parsed (not again).
+  template <class Interface>
+  PluginPtr<Interface> Create(const PluginSelection& selection) const {
+    const PluginEntry& entry = Find(PluginKindOf<Interface>::value, selection.name);
+    return Typed<Interface>(entry, CreateObject(entry, selection.parsed));
+  }
+
+ private:
+  template <class Interface>
+  static PluginPtr<Interface> Typed(const PluginEntry& entry, std::unique_ptr<PluginObject> object) {
     auto* typed = dynamic_cast<Interface*>(object.get());
     if (typed == nullptr) ThrowWrongInterface(entry);
     object.release();
     return PluginPtr<Interface>(typed, PluginDeleter<Interface>{entry.library});
   }
-
- private:
-  std::unique_ptr<PluginObject> CreateObject(const PluginEntry& entry, const ConfigNode* options,
-                                             const OptionsContext& ctx) const;
+  std::unique_ptr<PluginObject> CreateObject(const PluginEntry& entry, const ParsedOptions& options) const;
   [[noreturn]] static void ThrowWrongInterface(const PluginEntry& entry);
   void LoadFile(const std::filesystem::path& path);
 

@@ -2,6 +2,11 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <utility>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -10,6 +15,7 @@
 namespace mops {
 
 struct Experiment;
+struct Evaluation;
 
 /// Writes `content` to `path` so that readers see the old file or the new one, never half of it:
 /// a temporary file in the same directory, flushed to disk, then renamed over `path`.
@@ -44,14 +50,59 @@ std::string IsoTimeUtc(std::chrono::system_clock::time_point t);
 std::filesystem::path CreateRunDirectory(const std::filesystem::path& out, const std::string& name,
                                          std::int64_t seed);
 
-/// The provenance of one run, kept in run.json and rewritten atomically at every state change.
+/// A number with every digit (shortest round-trip is not guaranteed, but %.17g reads back exactly).
+std::string NumberText(double v);
+/// A number for people and for the LLM (%.6g).
+std::string ShortNumberText(double v);
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+std::string CsvField(std::string_view s);
+
+/// What every method leaves in result.json (one schema; `extra_json` adds method-specific keys).
+struct RunResult {
+  std::string method;
+  std::int64_t seed = 0;
+  std::string task;                  ///< "" when the method has none (bbo)
+  std::optional<double> target;
+  bool success = false;
+  std::optional<double> best_cost;   ///< null when nothing was evaluated
+  double max_error = NAN;            ///< the task's (NaN: undefined)
+  std::optional<int> best_attempt;
+  int attempts = 0;
+  std::int64_t evaluations = 0;
+  double wall_s = 0;
+  std::string best_params_json = "null";  ///< the best parameters in the program's structure
+  std::string outcome_json = "null";      ///< the best evaluation's outcome (the environment's JSON)
+  std::string image;                      ///< the picture of that outcome, relative to the run directory
+  std::vector<std::pair<std::string, double>> cost_terms;
+  std::string per_attempt_json = "[]";
+  std::string extra_json;  ///< a JSON object whose keys are added at the end
+};
+
+/// The columns of evaluations.csv, the same for every method.
+inline constexpr const char* kEvaluationsHeader =
+    "attempt,index,cost,ok,solve_status,violation,seconds,program_s,compile_s,solve_s,simulate_s,cost_s,terms,error,"
+    "params\n";
+
+/// The record of one run: provenance in run.json (rewritten atomically at every state change),
+/// one row per evaluation in evaluations.csv, the result in result.json.
 class RunRecord {
  public:
-  /// Writes config.yaml (the resolved config), overrides.yaml and run.json (status "running").
+  /// Writes config.yaml (the resolved config), overrides.yaml, run.json (status "running") and the
+  /// header of evaluations.csv.
   RunRecord(std::filesystem::path directory, const Experiment& experiment,
             std::string command_line);
+  ~RunRecord();
+  RunRecord(const RunRecord&) = delete;
+  RunRecord& operator=(const RunRecord&) = delete;
 
   const std::filesystem::path& directory() const { return directory_; }
+
+  /// Appends one row per evaluation (every number with full precision, timings in seconds), and
+  /// flushes, so a killed run keeps what it evaluated.
+  void AppendEvaluations(int attempt, const std::vector<Evaluation>& batch);
+  /// Writes result.json; its text is also run.json's summary when the run finishes.
+  void WriteResult(const RunResult& result);
+  const std::string& result_json() const { return result_json_; }
 
   /// Rewrites run.json with the final status ("completed" or "failed"), end time and duration.
   /// `summary_json` (a JSON object text, may be empty) is stored under "summary".
@@ -63,6 +114,8 @@ class RunRecord {
 
   std::filesystem::path directory_;
   std::string base_json_;
+  std::string result_json_;
+  std::FILE* csv_ = nullptr;
   std::chrono::system_clock::time_point start_wall_;
   std::chrono::steady_clock::time_point start_steady_;
 };

@@ -15,7 +15,9 @@
 namespace mops {
 
 struct Body {
-  enum class Shape { kBox, kSphere, kCapsule, kCylinder };
+  /// kPlane: the half-space below the plane through the body's origin, normal along its z axis
+  /// (a surface to touch, such as a table top; infinite, always static).
+  enum class Shape { kBox, kSphere, kCapsule, kCylinder, kPlane };
   std::string name;
   Shape shape = Shape::kBox;
   Pose pose;                                        ///< world pose of the body's centre
@@ -74,6 +76,8 @@ class Scene {
   /// World pose of a frame, body or robot link (at the scene's q). Throws ConfigError for an
   /// unknown name.
   Pose WorldPose(std::string_view name) const;
+  /// The same at joint values `q` (dofs() numbers) instead of the scene's.
+  Pose WorldPoseAt(std::string_view name, const double* q) const;
 
  private:
   std::shared_ptr<const RobotModel> robot_;

@@ -1,73 +1,87 @@
-// Plays a solved trajectory in a scene and reports what happened (strokes drawn, blocks moved).
+// Level 3's last step: plays a trajectory in a scene and says what any physics engine can say —
+// where the requested frames went, which body pairs touched when (and how hard, where the engine
+// knows), where every body ended, what torques the joints needed. It knows no domain: the
+// environment asks for what it needs (Observation) and interprets the Rollout into its outcome.
 #pragma once
 
 #include <Eigen/Core>
 
-#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "mops/action.hpp"
 #include "mops/plugin.hpp"
 #include "mops/scene.hpp"
+#include "mops/stop.hpp"
 #include "mops/trajectory.hpp"
-#include "mops/trajectory_solver.hpp"
 
 namespace mops {
 
-/// What the host executed: the plan, and for each action the steps of the trajectory that carry it
-/// out and how its solve ended (an action whose solve failed was not carried out).
-struct PlanExecution {
-  std::vector<Action> actions;
-  std::vector<std::pair<int, int>> steps;   ///< per action: first and last step in the trajectory
-  std::vector<SolveStatus> statuses;        ///< per action
-  bool Feasible(std::size_t action) const {
-    return action < statuses.size() && statuses[action] == SolveStatus::kConverged;
-  }
+enum class SimulationStatus {
+  kNotSet,    ///< the simulator did not say (a failure)
+  kOk,
+  kDiverged,  ///< the state became non-finite or left the engine's range
+  kFailed,    ///< the scene or trajectory could not be simulated (message says why)
+  kStopped,   ///< the stop condition fired
 };
-
-enum class SimulationStatus { kNotSet, kOk, kDiverged, kFailed };
 std::string_view ToString(SimulationStatus status);
 
-/// A stroke of ink: where it starts and ends on the board, in the world and in the camera image.
-struct InkStroke {
-  int action = -1;  ///< the action that drew it (-1: unknown)
-  Eigen::Vector2d board_start = Eigen::Vector2d::Zero(), board_end = Eigen::Vector2d::Zero();
-  Eigen::Vector3d world_start = Eigen::Vector3d::Zero(), world_end = Eigen::Vector3d::Zero();
-  Eigen::Vector2d pixel_start = Eigen::Vector2d::Zero();   ///< NaN when infeasible (commanded mode)
-  Eigen::Vector2d pixel_vector = Eigen::Vector2d::Zero();
+/// What to report besides the final poses of every body.
+struct Observation {
+  /// Frames (scene frames, bodies or robot links) whose world pose to record at every step.
+  std::vector<std::string> frames;
+  /// Pairs of (frame or body, body) whose contacts to report. A frame is a point: it is in contact
+  /// while within the simulator's contact tolerance of the body's surface.
+  std::vector<std::pair<std::string, std::string>> contact_pairs;
 };
 
-/// What a simulation produced.
+/// The poses of one observed frame, one per step of the trajectory.
+struct FrameTrace {
+  std::string frame;
+  std::vector<Pose> poses;
+};
+
+/// The steps [first_step, last_step] during which two things touched.
+struct ContactInterval {
+  std::string a, b;  ///< as in Observation::contact_pairs
+  int first_step = 0;
+  int last_step = 0;
+  std::vector<double> normal_force;  ///< N, one per step of the interval; empty when not known
+};
+
+/// What one simulation produced. Steps are those of the simulated trajectory.
 struct Rollout {
   SimulationStatus status = SimulationStatus::kNotSet;
-  Trajectory executed;
+  Trajectory executed;                     ///< the joint path the robot really followed
   Eigen::VectorXd final_q;
-  std::vector<Body> bodies;          ///< final poses of the scene's bodies
-  std::vector<InkStroke> strokes;    ///< drawing: the strokes, in drawing order
+  std::vector<Body> bodies;                ///< final poses of every scene body
+  std::vector<FrameTrace> traces;          ///< one per Observation::frames, in that order
+  std::vector<ContactInterval> contacts;   ///< in order of first_step
+  std::vector<double> joint_torques;       ///< steps × dofs, row-major; empty when not simulated
+  double max_tracking_error = 0;           ///< max |q_executed - q_planned| (rad); 0 when replayed exactly
   double seconds = 0;
   std::string message;
+
+  /// The trace of `frame`, or nullptr.
+  const FrameTrace* Trace(std::string_view frame) const;
+  /// Appends `next` (simulated from where this one ended): traces, executed steps and torques are
+  /// concatenated, contact intervals shifted by this rollout's steps, and an interval that reaches
+  /// this rollout's last step is joined with one that starts at `next`'s first. The final state and
+  /// the status become next's (a non-ok status is kept).
+  void Append(const Rollout& next);
 };
 
-/// Simulate is const and thread-safe (parallel evaluation). The base checks the trajectory's shape,
-/// times the call and checks a status was set.
+/// Simulate is const and thread-safe (parallel evaluation). The base checks the trajectory's shape
+/// and the observation's names, times the call, and checks a status was set.
 class Simulator : public PluginObject {
  public:
-  Rollout Simulate(const Scene& scene, const Trajectory& trajectory, const PlanExecution& plan) const;
-
-  /// Writes a picture of the outcome as PNG (for people and for vision-model feedback). Returns
-  /// false when this simulator draws no pictures; throws Error when the file cannot be written.
-  virtual bool Render(const Scene& scene, const Rollout& rollout, const std::filesystem::path& png) const {
-    (void)scene;
-    (void)rollout;
-    (void)png;
-    return false;
-  }
+  /// Simulates `trajectory` from the state of `scene` (its q and body poses).
+  Rollout Simulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
+                   const StopCondition& stop = {}) const;
 
  protected:
-  virtual void DoSimulate(const Scene& scene, const Trajectory& trajectory, const PlanExecution& plan,
-                          Rollout* rollout) const = 0;
+  virtual void DoSimulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
+                          const StopCondition& stop, Rollout* rollout) const = 0;
 };
 
 template <>

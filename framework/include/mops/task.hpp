@@ -1,4 +1,5 @@
-// A task of an environment: its goal, its cost over a rollout and its success target.
+// A task of an environment: its goal, its cost over the environment's outcome and its success
+// target.
 #pragma once
 
 #include <string>
@@ -9,7 +10,7 @@
 
 namespace mops {
 
-struct Rollout;  // mops/simulator.hpp
+class Outcome;  // mops/environment.hpp
 
 /// A cost and the named terms it is the sum of (plus early-exit constants such as "wrong count").
 struct CostReport {
@@ -19,7 +20,8 @@ struct CostReport {
 };
 
 /// A task plugin names its environment in its registration (MOPS_TASK_PLUGIN); the host refuses a
-/// task/environment mismatch. Cost is const and thread-safe.
+/// task/environment mismatch and hands the task only outcomes of that environment, whose SDK
+/// defines their type (e.g. mops/draw/outcome.hpp). Cost is const and thread-safe.
 class Task : public PluginObject {
  public:
   /// The goal given to the LLM.
@@ -31,10 +33,10 @@ class Task : public PluginObject {
   /// column empty. Must exceed SuccessTarget().
   virtual double MaxError() const;
   /// The base throws Error for a NaN total (the evaluation engine records it as a failed evaluation).
-  CostReport Cost(const Rollout& rollout) const;
+  CostReport Cost(const Outcome& outcome) const;
 
  protected:
-  virtual void DoCost(const Rollout& rollout, CostReport* report) const = 0;
+  virtual void DoCost(const Outcome& outcome, CostReport* report) const = 0;
 };
 
 /// 1 - log(1+error)/log(1+max_error), clamped to [0, 1]; NaN when max_error is NaN or error is not

@@ -130,6 +130,11 @@ class TrajectoryProblem {
   /// The step of phase time `phase` (KOMO's phases of steps_per_phase steps): round(phase * spp) - 1.
   static int StepOfPhase(double phase, int steps_per_phase);
 
+  /// Poses the problem from another start configuration (the host does this when it chains
+  /// segments). A default initial guess follows the new start; one set with set_initial_guess stays.
+  /// Throws UsageError for a wrong size.
+  void set_q_start(const Eigen::VectorXd& q_start);
+
   /// The initial guess solvers start from (default: q_start at every step).
   const Trajectory& initial_guess() const { return guess_; }
   void set_initial_guess(Trajectory guess);
@@ -145,8 +150,11 @@ class TrajectoryProblem {
   Eigen::VectorXd q_start_;
   int steps_;
   double dt_;
+  void ResetGuess();
+
   std::vector<Objective> objectives_;
   Trajectory guess_;
+  bool custom_guess_ = false;
 };
 
 /// One objective at one step, as solvers see it: the rows scale * P * (f - target) and their

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "mops/plugin.hpp"
+#include "mops/stop.hpp"
 #include "mops/trajectory.hpp"
 
 namespace mops {
@@ -16,7 +17,7 @@ enum class SolveStatus {
   kConverged,         ///< constraints met within tolerance, cost stationary
   kInfeasible,        ///< no point meeting the constraints was found
   kIterationLimit,
-  kTimeLimit,
+  kTimeLimit,         ///< the stop condition fired (deadline or cancel)
   kNumericalFailure,  ///< NaN/inf in a feature or a failed linear solve
 };
 std::string_view ToString(SolveStatus status);
@@ -38,10 +39,13 @@ struct SolveResult {
 /// optimiser candidates in parallel. The base times the call and checks a status was set.
 class TrajectorySolver : public PluginObject {
  public:
-  SolveResult Solve(const TrajectoryProblem& problem, const Trajectory* warm_start = nullptr) const;
+  /// Solves `problem` from `warm_start` (null: the problem's initial guess) until converged, a
+  /// limit of the solver's, or `stop` (then kTimeLimit with the best point so far).
+  SolveResult Solve(const TrajectoryProblem& problem, const Trajectory* warm_start = nullptr,
+                    const StopCondition& stop = {}) const;
 
  protected:
-  virtual void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start,
+  virtual void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start, const StopCondition& stop,
                        SolveResult* result) const = 0;
 };
 

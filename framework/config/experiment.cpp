@@ -1,0 +1,733 @@
+#include "mops/experiment.hpp"
+
+#include <boost/dll/runtime_symbol_info.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <map>
+#include <set>
+
+#include "mops/error.hpp"
+#include "mops/method.hpp"
+#include "mops/registry.hpp"
+#include "mops/suggest.hpp"
+
+namespace mops {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& ConfigGroups() {
+  static const std::vector<std::string> groups = {"method", "llm", "optimizer", "solver", "simulator", "environment", "task"};
+  return groups;
+}
+
+std::optional<PluginKind> KindOfGroup(std::string_view group) { return ParsePluginKind(group); }
+
+namespace {
+
+bool IsGroup(std::string_view key) {
+  const auto& g = ConfigGroups();
+  return std::find(g.begin(), g.end(), key) != g.end();
+}
+
+bool ValidKeySegment(std::string_view s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+std::string Trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+void Relocate(ConfigNode& node, const SourceLocation& where) {
+  // An override's value has no file of its own: every node points at the override.
+  ConfigNode copy = node;
+  switch (copy.type()) {
+    case ConfigNode::Type::kNull:
+      node = ConfigNode::Null(where);
+      break;
+    case ConfigNode::Type::kScalar:
+      node = ConfigNode::Scalar(copy.scalar(), where, copy.quoted());
+      break;
+    case ConfigNode::Type::kSequence:
+      node = ConfigNode::Sequence(where);
+      for (ConfigNode item : copy.items()) {
+        Relocate(item, where);
+        node.Append(std::move(item));
+      }
+      break;
+    case ConfigNode::Type::kMap:
+      node = ConfigNode::Map(where);
+      for (ConfigNode::Entry e : copy.entries()) {
+        Relocate(e.value, where);
+        node.Set(e.key, std::move(e.value), where);
+      }
+      break;
+  }
+}
+
+std::vector<std::string> SplitPath(std::string_view key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    parts.emplace_back(key.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+std::string JoinPath(const std::vector<std::string>& path) {
+  std::string out;
+  for (const std::string& p : path) out += (out.empty() ? "" : ".") + p;
+  return out;
+}
+
+void SetPath(ConfigNode& root, const Override& o) {
+  ConfigNode* node = &root;
+  for (std::size_t i = 0; i + 1 < o.path.size(); ++i) {
+    ConfigNode* child = node->FindMutable(o.path[i]);
+    if (child == nullptr) {
+      child = &node->Set(o.path[i], ConfigNode::Map(o.where), o.where);
+    } else if (child->IsNull()) {
+      *child = ConfigNode::Map(o.where);
+    } else if (!child->IsMap()) {
+      std::vector<std::string> prefix(o.path.begin(), o.path.begin() + static_cast<long>(i) + 1);
+      throw ConfigError(o.where, "cannot set '" + JoinPath(o.path) + "': '" + JoinPath(prefix) + "' is a " +
+                                     std::string(child->TypeName()) + " (set at " +
+                                     child->location().ToString() + "), not a map");
+    }
+    node = child;
+  }
+  node->Set(o.path.back(), o.value, o.where);
+}
+
+std::vector<std::string> PresetNames(const std::vector<fs::path>& roots, const std::string& group) {
+  std::set<std::string> names;
+  for (const fs::path& root : roots) {
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(root / group, ec)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".yaml" || ext == ".yml") names.insert(e.path().stem().string());
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+std::optional<fs::path> FindPreset(const std::vector<fs::path>& roots, const std::string& group,
+                                   const std::string& name) {
+  for (const fs::path& root : roots) {
+    for (const char* ext : {".yaml", ".yml"}) {
+      const fs::path p = root / group / (name + ext);
+      if (fs::is_regular_file(p)) return p;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string RootsText(const std::vector<fs::path>& roots) {
+  std::string out;
+  for (const fs::path& r : roots) out += (out.empty() ? "" : ", ") + r.string();
+  return out.empty() ? std::string("no config directory found") : out;
+}
+
+}  // namespace
+
+Override ParseOverride(std::string_view text) {
+  const std::string original(text);
+  const SourceLocation where{"command-line override '" + original + "'", 0, 0};
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos) {
+    throw ConfigError(where, "an override must have the form key.path=value (no '=' found)");
+  }
+  const std::string key = Trim(text.substr(0, eq));
+  if (key.empty()) throw ConfigError(where, "an override needs a key before '=' (key.path=value)");
+  Override o;
+  o.text = original;
+  o.where = where;
+  o.path = SplitPath(key);
+  for (const std::string& segment : o.path) {
+    if (!ValidKeySegment(segment)) {
+      throw ConfigError(where, "'" + key + "' is not a valid key path: segment '" + segment +
+                                   "' must start with a letter and hold only letters, digits, '_' or '-'");
+    }
+  }
+  const std::string value_text = Trim(text.substr(eq + 1));
+  try {
+    o.value = ParseYaml(value_text, where.file);
+  } catch (const ConfigError& e) {
+    throw ConfigError(where, "the value '" + value_text + "' is not valid YAML: " + e.diagnostics().front().message);
+  }
+  Relocate(o.value, where);
+  return o;
+}
+
+std::vector<Override> ParseOverrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  std::vector<Diagnostic> problems;
+  for (const std::string& t : texts) {
+    try {
+      out.push_back(ParseOverride(t));
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+  return out;
+}
+
+std::string OverrideText(const std::vector<std::string>& path, const ConfigNode& value) {
+  return JoinPath(path) + "=" + ToFlowYaml(value);
+}
+
+std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
+  std::vector<fs::path> roots;
+  auto add = [&](const fs::path& p) {
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(p, ec);
+    if (std::find(roots.begin(), roots.end(), canonical) == roots.end()) roots.push_back(canonical);
+  };
+  std::error_code ec;
+  fs::path dir = fs::absolute(config_file, ec).parent_path();
+  // A config root holds a group folder with at least one preset (the source tree's llm/ folder of
+  // plugin sources does not count).
+  auto holds_presets = [](const fs::path& group_dir) {
+    std::error_code e;
+    for (const fs::directory_entry& entry : fs::directory_iterator(group_dir, e)) {
+      if (entry.path().extension() == ".yaml" || entry.path().extension() == ".yml") return true;
+    }
+    return false;
+  };
+  while (!dir.empty()) {
+    bool has_group = false;
+    for (const std::string& g : ConfigGroups()) has_group |= holds_presets(dir / g);
+    if (has_group) {
+      add(dir);
+      break;
+    }
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  if (const char* env = std::getenv("MOPS_CONFIG_PATH"); env != nullptr) {
+    std::string_view rest(env);
+    while (!rest.empty()) {
+      const std::size_t colon = rest.find(':');
+      if (colon != 0) add(fs::path(std::string(rest.substr(0, colon))));
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  const fs::path exe = boost::dll::program_location(ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "mops" / "configs";
+    if (fs::is_directory(installed)) add(installed);
+  }
+  return roots;
+}
+
+bool IsSweepFile(const ConfigNode& root) { return root.IsMap() && root.Find("base") != nullptr; }
+
+ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Override>& overrides) {
+  ComposedConfig composed;
+  composed.file = file;
+  composed.overrides = overrides;
+  ConfigNode experiment = LoadYamlFile(file);
+  if (!experiment.IsMap()) {
+    throw ConfigError(SourceLocation{file.string(), 1, 1}, "an experiment file must be a map of keys (name, seed, "
+                                                         "defaults, optimizer, …)");
+  }
+  if (IsSweepFile(experiment)) {
+    throw ConfigError(experiment.FindEntry("base")->key_location,
+                      "this is a sweep file (it has 'base'); run it with 'mops sweep', one of its runs with 'mops run <file> --sweep-index N', or validate it with 'mops validate'");
+  }
+  const std::vector<fs::path> roots = ConfigRoots(file);
+  std::vector<Diagnostic> problems;
+
+  // Preset choices: the experiment's defaults, then group=name overrides.
+  struct Choice {
+    std::string name;
+    SourceLocation where;
+    bool none = false;
+  };
+  std::vector<std::pair<std::string, Choice>> choices;
+  auto choose = [&](const std::string& group, Choice c) {
+    for (auto& [g, existing] : choices) {
+      if (g == group) {
+        existing = c;
+        return;
+      }
+    }
+    choices.emplace_back(group, c);
+  };
+  if (const ConfigNode::Entry* defaults = experiment.FindEntry("defaults")) {
+    if (defaults->value.IsMap()) {
+      for (const ConfigNode::Entry& e : defaults->value.entries()) {
+        if (!IsGroup(e.key)) {
+          problems.push_back(Diagnostic{e.key_location, "unknown config group '" + e.key + "' in defaults." +
+                                                            DidYouMean(e.key, ConfigGroups()) +
+                                                            " Groups: " + JoinNames(ConfigGroups()) + "."});
+        } else if (e.value.IsScalar()) {
+          choose(e.key, Choice{e.value.scalar(), e.value.location()});
+        } else if (e.value.IsNull()) {
+          choose(e.key, Choice{"", e.value.location(), true});
+        } else {
+          problems.push_back(Diagnostic{e.value.location(), "defaults." + e.key + " must name a preset of configs/" +
+                                                                e.key + "/, got a " + std::string(e.value.TypeName())});
+        }
+      }
+    } else if (!defaults->value.IsNull()) {
+      problems.push_back(Diagnostic{defaults->value.location(),
+                                    "'defaults' must be a map from config group to preset name, e.g. "
+                                    "{optimizer: cmaes}"});
+    }
+    experiment.Erase("defaults");
+  }
+  std::vector<Override> remaining;
+  for (const Override& o : overrides) {
+    const bool group_choice = (o.path.size() == 1 && IsGroup(o.path[0]) && o.value.IsScalar()) ||
+                              (o.path.size() == 2 && o.path[0] == "defaults");
+    if (!group_choice) {
+      remaining.push_back(o);
+      continue;
+    }
+    const std::string group = o.path.back();
+    if (!IsGroup(group)) {
+      problems.push_back(Diagnostic{o.where, "unknown config group '" + group + "'." + DidYouMean(group, ConfigGroups()) +
+                                                 " Groups: " + JoinNames(ConfigGroups()) + "."});
+      continue;
+    }
+    if (o.value.IsNull()) {
+      choose(group, Choice{"", o.where, true});
+    } else if (o.value.IsScalar()) {
+      choose(group, Choice{o.value.scalar(), o.where});
+    } else {
+      problems.push_back(Diagnostic{o.where, "a preset choice must be a name, e.g. " + group + "=<preset>"});
+    }
+  }
+
+  ConfigNode root = ConfigNode::Map(SourceLocation{file.string(), 1, 1});
+  for (const auto& [group, choice] : choices) {
+    if (choice.none) continue;
+    const std::optional<fs::path> preset = FindPreset(roots, group, choice.name);
+    if (!preset) {
+      const std::vector<std::string> available = PresetNames(roots, group);
+      problems.push_back(Diagnostic{choice.where, "unknown " + group + " preset '" + choice.name + "'." +
+                                                      DidYouMean(choice.name, available) + " Available " + group +
+                                                      " presets: " + JoinNames(available) + " (looked in " +
+                                                      RootsText(roots) + ")."});
+      continue;
+    }
+    try {
+      ConfigNode node = LoadYamlFile(*preset);
+      if (!node.IsMap()) {
+        throw ConfigError(SourceLocation{preset->string(), 1, 1},
+                          "a preset must be a map with 'plugin' and optional 'options'");
+      }
+      node.Erase("description");
+      root.Set(group, node, choice.where);
+      composed.presets.push_back(PresetChoice{group, choice.name, *preset});
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  root.MergeFrom(experiment);
+  for (const Override& o : remaining) {
+    try {
+      SetPath(root, o);
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+  composed.root = std::move(root);
+  return composed;
+}
+
+void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
+  d.Add("workers", &RunSettings::workers, "Evaluation threads (0: one per CPU of this process or Slurm task).").InRange(0, 4096);
+  d.Add("penalty", &RunSettings::penalty, "Cost given to an evaluation that fails (exception or NaN).");
+  d.Add("program_cpu_s", &RunSettings::program_cpu_s, "CPU-time limit of one call into the LLM's program.").Above(0);
+  d.Add("program_memory_mb", &RunSettings::program_memory_mb, "Memory limit of the LLM's program.").InRange(64, 1 << 20);
+  d.Add("solve_time_s", &RunSettings::solve_time_s, "Wall-time limit of one trajectory solve (its stop condition).")
+      .Above(0);
+  d.Add("simulate_time_s", &RunSettings::simulate_time_s, "Wall-time limit of one simulation (null: none).").Above(0);
+  d.Add("time_limit_s", &RunSettings::time_limit_s,
+        "Wall-time limit of the whole run (null: none); the method stops between evaluations and records what it has.")
+      .Above(0);
+}
+
+void ExperimentSettings::Declare(OptionsDeclaration<ExperimentSettings>& d) {
+  d.Add("name", &ExperimentSettings::name, "Experiment name (default: the file name); names the run directory.");
+  d.Add("description", &ExperimentSettings::description, "One line for people.");
+  d.Add("seed", &ExperimentSettings::seed, "Seed of the host's random number generator.").InRange(0, 9.0e18);
+  d.Add("run", &ExperimentSettings::run, "How the host runs the experiment.");
+}
+
+const std::string& Experiment::method() const {
+  static const std::string none;
+  const PluginSelection* m = Plugin(PluginKind::kMethod);
+  return m ? m->name : none;
+}
+
+const PluginSelection* Experiment::Plugin(PluginKind kind) const {
+  auto it = plugins.find(kind);
+  return it == plugins.end() ? nullptr : &it->second;
+}
+
+Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& registry) {
+  std::vector<Diagnostic> problems;
+  const ConfigNode& root = composed.root;
+  Experiment experiment;
+  try {
+    experiment.settings = ParseOptions<ExperimentSettings>(
+        &root, OptionsContext{"", "", SourceLocation{composed.file.string(), 1, 1}}, ConfigGroups());
+  } catch (const ConfigError& e) {
+    problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+  }
+  if (experiment.settings.name.empty()) experiment.settings.name = composed.file.stem().string();
+
+  ConfigNode resolved = OptionsToNode(experiment.settings);
+  for (const std::string& group : ConfigGroups()) {
+    const ConfigNode::Entry* entry = root.FindEntry(group);
+    const PluginKind kind = *KindOfGroup(group);
+    // No method section: the default method (an optimiser on a test function).
+    ConfigNode implicit;
+    if (kind == PluginKind::kMethod && entry == nullptr) {
+      implicit = ConfigNode::Map(SourceLocation{composed.file.string(), 1, 1});
+      implicit.Set("plugin", ConfigNode::Scalar(kDefaultMethod, SourceLocation{composed.file.string(), 1, 1}));
+    }
+    if (entry != nullptr && entry->value.IsNull()) {
+      problems.push_back(Diagnostic{entry->value.location(),
+                                    "'" + group + "' is empty: pick a preset (defaults: {" + group +
+                                        ": <preset>}) or give '" + group + ": {plugin: <name>}' (plugins: " +
+                                        JoinNames(registry.Names(kind)) + ")"});
+      continue;
+    }
+    if (entry == nullptr && implicit.IsNull()) continue;
+    const ConfigNode& section = entry ? entry->value : implicit;
+    if (!section.IsMap()) {
+      problems.push_back(Diagnostic{section.location(), "'" + group + "' must be a map with 'plugin' and 'options' "
+                                                        "(or pick a preset: defaults: {" + group + ": <preset>})"});
+      continue;
+    }
+    for (const ConfigNode::Entry& e : section.entries()) {
+      if (e.key != "plugin" && e.key != "options") {
+        problems.push_back(Diagnostic{e.key_location, "unknown key '" + e.key + "' in '" + group + "'." +
+                                                          DidYouMean(e.key, {"plugin", "options"}) +
+                                                          " Valid keys: plugin, options."});
+      }
+    }
+    const ConfigNode* plugin = section.Find("plugin");
+    if (plugin == nullptr || !plugin->IsScalar() || plugin->scalar().empty()) {
+      problems.push_back(Diagnostic{plugin ? plugin->location() : section.location(),
+                                    "'" + group + ".plugin' must name a " + group + " plugin; available: " +
+                                        JoinNames(registry.Names(kind))});
+      continue;
+    }
+    PluginSelection selection;
+    selection.kind = kind;
+    selection.name = plugin->scalar();
+    selection.where = plugin->location();
+    const ConfigNode* options = section.Find("options");
+    selection.given = options ? *options : ConfigNode::Null(section.location());
+    try {
+      const PluginEntry& found = registry.Find(kind, selection.name);
+      selection.library = found.library;
+      selection.library_path = found.library_path;
+      selection.fingerprint = found.fingerprint;
+      const OptionsContext ctx{group + ".options", group + "/" + selection.name,
+                               options ? options->location() : section.location()};
+      selection.parsed = found.info->parse(options, ctx);
+      ConfigNode out = ConfigNode::Map();
+      out.Set("plugin", ConfigNode::Scalar(selection.name));
+      out.Set("options", selection.parsed.resolved);
+      resolved.Set(group, out);
+      experiment.plugins[kind] = std::move(selection);
+    } catch (const PluginError& e) {
+      problems.push_back(Diagnostic{plugin->location(), e.what()});
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  // The sections the method needs.
+  if (const PluginSelection* method = experiment.Plugin(PluginKind::kMethod)) {
+    std::vector<PluginKind> needs;
+    try {
+      needs = registry.Create<Method>(*method)->Needs();
+    } catch (const std::exception& e) {
+      problems.push_back(Diagnostic{method->where, e.what()});
+    }
+    for (PluginKind kind : needs) {
+      const std::string group(PluginKindName(kind));
+      if (root.Find(group) == nullptr) {
+        const std::vector<std::string> presets = PresetNames(ConfigRoots(composed.file), group);
+        problems.push_back(Diagnostic{SourceLocation{composed.file.string(), 1, 1},
+                                      "method '" + method->name + "' needs a '" + group +
+                                          "' section: pick a preset with 'defaults: {" + group + ": <name>}' (presets: " +
+                                          JoinNames(presets) + ") or give '" + group + ": {plugin: <name>}' (plugins: " +
+                                          JoinNames(registry.Names(kind)) + ")"});
+      }
+    }
+  }
+  const PluginSelection* task = experiment.Plugin(PluginKind::kTask);
+  const PluginSelection* env = experiment.Plugin(PluginKind::kEnvironment);
+  if (task != nullptr && env != nullptr) {
+    const PluginEntry& task_entry = registry.Find(PluginKind::kTask, task->name);
+    if (task_entry.info->environment != env->name) {
+      problems.push_back(Diagnostic{task->where, "task '" + task->name + "' belongs to environment '" +
+                                                     task_entry.info->environment + "', but the experiment uses '" +
+                                                     env->name + "'"});
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+  experiment.resolved = std::move(resolved);
+  experiment.composed = std::move(composed);
+  return experiment;
+}
+
+namespace {
+
+struct SweepSpec {
+  std::string base;
+  std::string name;
+  std::string description;
+  std::string mode = "cross";
+  std::vector<int> seeds;
+  static void Declare(OptionsDeclaration<SweepSpec>& d) {
+    d.Add("base", &SweepSpec::base, "The experiment every run starts from, relative to the sweep file.").Required();
+    d.Add("name", &SweepSpec::name, "Sweep name (default: the file name).");
+    d.Add("description", &SweepSpec::description, "One line for people.");
+    d.Add("mode", &SweepSpec::mode, "How axes combine: every combination, or position by position.")
+        .OneOf({"cross", "zip"});
+    d.Add("seeds", &SweepSpec::seeds, "Seeds; every axis combination runs once per seed.").AtLeast(0);
+  }
+};
+
+}  // namespace
+
+Sweep LoadSweep(const fs::path& file) {
+  const ConfigNode root = LoadYamlFile(file);
+  if (!root.IsMap()) throw ConfigError(SourceLocation{file.string(), 1, 1}, "a sweep file must be a map");
+  std::vector<Diagnostic> problems;
+  const SweepSpec spec =
+      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes", "groups", "overrides"});
+  Sweep sweep;
+  sweep.file = file;
+  sweep.name = spec.name.empty() ? file.stem().string() : spec.name;
+  sweep.mode = spec.mode;
+  sweep.base = fs::path(spec.base).is_absolute() ? fs::path(spec.base) : file.parent_path() / spec.base;
+  if (!fs::is_regular_file(sweep.base)) {
+    throw ConfigError(root.Find("base")->location(), "base experiment '" + spec.base + "' not found (resolved to " +
+                                                         sweep.base.string() + ")");
+  }
+  // One axis: a list of values, each a list of overrides applied together. A plain axis sets one
+  // key per value; a group (under `groups:`) sets several keys per value.
+  struct Axis {
+    std::string name;
+    std::vector<std::vector<Override>> values;
+    std::vector<std::string> labels;
+    SourceLocation where;
+  };
+  std::vector<Axis> axes;
+  auto key_path = [&](const std::string& key, const SourceLocation& where, const std::string& what) {
+    std::vector<std::string> path = SplitPath(key);
+    bool ok = true;
+    for (const std::string& s : path) ok &= ValidKeySegment(s);
+    if (!ok) {
+      problems.push_back(Diagnostic{where, what + " '" + key + "' is not a valid key path (a.b.c)"});
+      path.clear();
+    }
+    return path;
+  };
+  std::vector<Override> fixed;  // `overrides:` applies to every run and is not part of the labels
+  if (const ConfigNode::Entry* fixed_entry = root.FindEntry("overrides")) {
+    if (!fixed_entry->value.IsMap()) {
+      throw ConfigError(fixed_entry->value.location(), "'overrides' must be a map of key path: value for every run");
+    }
+    for (const ConfigNode::Entry& e : fixed_entry->value.entries()) {
+      std::vector<std::string> path = key_path(e.key, e.key_location, "override");
+      if (!path.empty()) fixed.push_back(Override{path, e.value, OverrideText(path, e.value), e.value.location()});
+    }
+  }
+  if (const ConfigNode::Entry* groups_entry = root.FindEntry("groups")) {
+    if (!groups_entry->value.IsMap()) {
+      throw ConfigError(groups_entry->value.location(),
+                        "'groups' must be a map from a group name to a list of maps of key path: value");
+    }
+    for (const ConfigNode::Entry& g : groups_entry->value.entries()) {
+      Axis axis;
+      axis.name = g.key;
+      axis.where = g.key_location;
+      if (!g.value.IsSequence() || g.value.items().empty()) {
+        problems.push_back(Diagnostic{g.value.location(), "group '" + g.key + "' must be a non-empty list of maps"});
+        continue;
+      }
+      for (const ConfigNode& item : g.value.items()) {
+        if (!item.IsMap() || item.entries().empty()) {
+          problems.push_back(Diagnostic{item.location(), "each value of group '" + g.key +
+                                                             "' must be a non-empty map of key path: value"});
+          continue;
+        }
+        std::vector<Override> set;
+        std::string choices, all;
+        for (const ConfigNode::Entry& e : item.entries()) {
+          std::vector<std::string> path = key_path(e.key, e.key_location, "key");
+          if (path.empty()) continue;
+          Override o{path, e.value, OverrideText(path, e.value), e.value.location()};
+          // A run is named by the group's choices: its one-segment keys (method=mops, optimizer=cmaes)
+          // and plugin picks (task.plugin: star names it task=star); other nested keys
+          // (llm.options.transcript=...) ride along unnamed.
+          if (path.size() == 1) {
+            choices += (choices.empty() ? "" : ",") + o.text;
+          } else if (path.size() == 2 && path[1] == "plugin" && e.value.IsScalar()) {
+            choices += (choices.empty() ? "" : ",") + path[0] + "=" + e.value.scalar();
+          }
+          all += (all.empty() ? "" : ",") + o.text;
+          set.push_back(std::move(o));
+        }
+        axis.values.push_back(std::move(set));
+        axis.labels.push_back(choices.empty() ? all : choices);
+      }
+      axes.push_back(std::move(axis));
+    }
+  }
+  if (const ConfigNode::Entry* axes_entry = root.FindEntry("axes")) {
+    if (!axes_entry->value.IsMap()) {
+      throw ConfigError(axes_entry->value.location(), "'axes' must be a map from key path to a list of values");
+    }
+    for (const ConfigNode::Entry& e : axes_entry->value.entries()) {
+      Axis axis;
+      axis.name = e.key;
+      axis.where = e.key_location;
+      const std::vector<std::string> path = key_path(e.key, e.key_location, "axis");
+      if (path.empty()) continue;
+      if (!e.value.IsSequence() || e.value.items().empty()) {
+        problems.push_back(Diagnostic{e.value.location(), "axis '" + e.key + "' must be a non-empty list of values"});
+        continue;
+      }
+      for (const ConfigNode& value : e.value.items()) {
+        Override o{path, value, OverrideText(path, value), value.location()};
+        axis.labels.push_back(o.text);
+        axis.values.push_back({std::move(o)});
+      }
+      axes.push_back(std::move(axis));
+    }
+  }
+  for (const Axis& a : axes) {  // runs are grouped by label in reports: two values must not share one
+    for (std::size_t i = 0; i < a.labels.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (a.labels[i] == a.labels[j]) {
+          problems.push_back(Diagnostic{a.values[i].empty() ? a.where : a.values[i].front().where,
+                                        "values " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " of '" +
+                                            a.name + "' have the same label '" + a.labels[i] +
+                                            "'; give each a different one-segment key (e.g. task: star)"});
+        }
+      }
+    }
+  }
+  if (sweep.mode == "zip" && !axes.empty()) {
+    for (const Axis& a : axes) {
+      if (a.values.size() != axes.front().values.size()) {
+        problems.push_back(Diagnostic{a.where, "mode zip needs axes of equal length: '" + a.name + "' has " +
+                                                   std::to_string(a.values.size()) + " values, '" +
+                                                   axes.front().name + "' has " +
+                                                   std::to_string(axes.front().values.size())});
+      }
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+
+  std::vector<std::vector<std::size_t>> combos;
+  if (axes.empty()) {
+    combos.push_back({});
+  } else if (sweep.mode == "zip") {
+    for (std::size_t i = 0; i < axes.front().values.size(); ++i) combos.push_back(std::vector<std::size_t>(axes.size(), i));
+  } else {
+    std::vector<std::size_t> index(axes.size(), 0);
+    while (true) {
+      combos.push_back(index);
+      std::size_t k = axes.size();
+      while (k > 0) {
+        --k;
+        if (++index[k] < axes[k].values.size()) break;
+        index[k] = 0;
+        if (k == 0) {
+          k = axes.size() + 1;
+          break;
+        }
+      }
+      if (k == axes.size() + 1) break;
+    }
+  }
+  const ConfigNode* seeds_node = root.Find("seeds");
+  std::vector<std::optional<int>> seeds;
+  if (spec.seeds.empty()) {
+    seeds.push_back(std::nullopt);
+  } else {
+    for (int s : spec.seeds) seeds.push_back(s);
+  }
+  int index = 0;
+  for (const std::vector<std::size_t>& combo : combos) {
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
+      SweepRun run;
+      run.index = index++;
+      run.overrides = fixed;
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        run.label += (run.label.empty() ? "" : ",") + axes[a].labels[combo[a]];
+        for (const Override& o : axes[a].values[combo[a]]) run.overrides.push_back(o);
+      }
+      if (seeds[s]) {
+        const ConfigNode& seed_node = seeds_node->items()[s];
+        Override o{{"seed"}, seed_node, "seed=" + std::to_string(*seeds[s]), seed_node.location()};
+        run.label += (run.label.empty() ? "" : ",") + o.text;
+        run.overrides.push_back(std::move(o));
+      }
+      sweep.runs.push_back(std::move(run));
+    }
+  }
+  return sweep;
+}
+
+std::vector<Experiment> ValidateSweep(const Sweep& sweep, const std::vector<Override>& extra,
+                                      const PluginRegistry& registry) {
+  std::vector<Experiment> experiments;
+  // The same problem usually shows in many runs: report it once, with the runs it affects.
+  std::vector<std::pair<std::string, std::vector<std::string>>> seen;
+  std::vector<Diagnostic> unique;
+  for (const SweepRun& run : sweep.runs) {
+    std::vector<Override> overrides = run.overrides;
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    try {
+      experiments.push_back(ValidateExperiment(ComposeExperiment(sweep.base, overrides), registry));
+    } catch (const ConfigError& e) {
+      for (const Diagnostic& d : e.diagnostics()) {
+        const std::string key = d.ToString();
+        auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& p) { return p.first == key; });
+        const std::string label = "run " + std::to_string(run.index) + (run.label.empty() ? "" : " (" + run.label + ")");
+        if (it == seen.end()) {
+          seen.emplace_back(key, std::vector<std::string>{label});
+          unique.push_back(d);
+        } else {
+          it->second.push_back(label);
+        }
+      }
+    }
+  }
+  if (!unique.empty()) {
+    for (std::size_t i = 0; i < unique.size(); ++i) {
+      const auto& runs = seen[i].second;
+      unique[i].message += " [in " + runs.front() +
+                           (runs.size() > 1 ? " and " + std::to_string(runs.size() - 1) + " more" : "") + "]";
+    }
+    throw ConfigError(unique);
+  }
+  return experiments;
+}
+
+}  // namespace mops

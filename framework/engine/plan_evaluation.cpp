@@ -1,0 +1,114 @@
+#include "mops/plan_evaluation.hpp"
+
+#include <chrono>
+
+namespace mops {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+Eigen::VectorXd LastRow(const Trajectory& t) {
+  return Eigen::Map<const Eigen::VectorXd>(t.row(t.steps - 1), t.dofs);
+}
+
+}  // namespace
+
+PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& actions, const Scene& scene,
+                            double compile_failure_cost, const StopCondition& stop) {
+  PlanEvaluation e;
+  auto t = Clock::now();
+  e.compile = p.environment.Compile(actions, scene);
+  e.compile_s = Since(t);
+  if (!e.compile.ok) {
+    e.error = e.compile.error;
+    e.cost.total = compile_failure_cost;
+    e.cost.note = e.compile.error;
+    return e;
+  }
+  const int n = scene.robot().dofs();
+  e.execution.actions = actions;
+  e.execution.steps.assign(actions.size(), {-1, -1});
+  e.execution.statuses.assign(actions.size(), SolveStatus::kNotSet);
+  e.trajectory.dofs = n;
+  auto state = std::make_shared<Scene>(scene);  // where the simulation has left the world
+  Eigen::VectorXd planned_end = scene.q();
+  bool first = true;
+  for (Segment& segment : e.compile.segments) {
+    const std::size_t a = static_cast<std::size_t>(segment.action);
+    segment.problem.set_q_start(segment.start == SegmentStart::kPlanned ? planned_end : state->q());
+    e.trajectory.dt = segment.problem.dt();
+    t = Clock::now();
+    const SolveResult r = p.solver.Solve(segment.problem, nullptr, stop.Within(p.solve_time_s));
+    e.solve_s += Since(t);
+    e.max_violation = std::max({e.max_violation, r.max_eq_violation, r.max_ineq_violation});
+    e.execution.statuses[a] = r.status;
+    if (r.status != SolveStatus::kConverged) {
+      e.worst_status = r.status;
+      if (e.error.empty()) {
+        e.error = "action " + std::to_string(segment.action) + " ('" + actions[a].name + "'): the solver returned " +
+                  std::string(ToString(r.status)) + (r.message.empty() ? "" : " (" + r.message + ")");
+      }
+      break;  // later actions are not attempted
+    }
+    t = Clock::now();
+    Rollout piece = p.simulator.Simulate(*state, r.trajectory, e.compile.observe, stop.Within(p.simulate_time_s));
+    e.simulate_s += Since(t);
+    const int first_step = e.trajectory.steps;
+    e.trajectory.q.insert(e.trajectory.q.end(), r.trajectory.q.begin(), r.trajectory.q.end());
+    e.trajectory.steps += r.trajectory.steps;
+    if (e.execution.steps[a].first < 0) e.execution.steps[a].first = first_step;
+    e.execution.steps[a].second = e.trajectory.steps - 1;
+    planned_end = LastRow(r.trajectory);
+    if (first) {
+      e.rollout = std::move(piece);
+      first = false;
+    } else {
+      e.rollout.Append(piece);
+    }
+    if (e.rollout.status == SimulationStatus::kOk) {
+      state->set_q(e.rollout.final_q);
+      if (e.rollout.bodies.size() == state->bodies().size()) state->mutable_bodies() = e.rollout.bodies;
+    } else {
+      if (e.error.empty()) {
+        e.error = "action " + std::to_string(segment.action) + " ('" + actions[a].name + "'): the simulator returned " +
+                  std::string(ToString(e.rollout.status)) +
+                  (e.rollout.message.empty() ? "" : " (" + e.rollout.message + ")");
+      }
+      break;
+    }
+  }
+  if (first) {  // nothing was executed: the world as it was
+    e.rollout.status = SimulationStatus::kOk;
+    e.rollout.final_q = scene.q();
+    e.rollout.bodies = scene.bodies();
+    e.rollout.executed.dofs = n;
+    e.rollout.traces.resize(e.compile.observe.frames.size());
+    for (std::size_t i = 0; i < e.rollout.traces.size(); ++i) e.rollout.traces[i].frame = e.compile.observe.frames[i];
+  }
+  e.final_scene = state;
+  t = Clock::now();
+  e.outcome = p.environment.Interpret(scene, e.execution, e.rollout);
+  e.cost = p.task.Cost(*e.outcome);
+  e.cost_s = Since(t);
+  return e;
+}
+
+Evaluation ToEvaluation(const PlanEvaluation& plan) {
+  Evaluation v;
+  v.value = plan.cost.total;
+  v.terms = plan.cost.terms;
+  v.note = plan.cost.note;
+  v.error = plan.error;
+  if (plan.compile.ok) v.solve_status = std::string(ToString(plan.worst_status));
+  v.violation = plan.max_violation;
+  v.compile_s = plan.compile_s;
+  v.solve_s = plan.solve_s;
+  v.simulate_s = plan.simulate_s;
+  v.cost_s = plan.cost_s;
+  v.outcome = plan.outcome;
+  v.final_scene = plan.final_scene;
+  return v;
+}
+
+}  // namespace mops

@@ -1,0 +1,308 @@
+#include "mops/program_search.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include "mops/environment.hpp"
+#include "mops/error.hpp"
+#include "mops/experiment.hpp"
+#include "mops/llm_backend.hpp"
+#include "mops/log.hpp"
+#include "mops/optimizer.hpp"
+#include "mops/plan_evaluation.hpp"
+#include "mops/run_record.hpp"
+#include "mops/transcript.hpp"
+
+namespace mops {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+void ProgramSearchOptions::Declare(OptionsDeclaration<ProgramSearchOptions>& d) {
+  d.Add("budget", &ProgramSearchOptions::budget, "Evaluations per optimisation (per attempt).").InRange(1, 1e12);
+  d.Add("max_feedbacks", &ProgramSearchOptions::max_feedbacks,
+        "LLM attempts after the first (the paper: 2, i.e. 3 prompts).")
+      .InRange(0, 100);
+  d.Add("target", &ProgramSearchOptions::target, "Success threshold (null: the task's own target).");
+  d.Add("stop_at_target", &ProgramSearchOptions::stop_at_target,
+        "Stop an optimisation once it reaches the target; false spends the whole budget (optimiser ablations). "
+        "The feedback loop stops at success either way.");
+}
+
+ProgramSearchSettings ProgramSearchOptions::Settings(std::string style, ParameterSource source) const {
+  ProgramSearchSettings s;
+  s.prompt_style = std::move(style);
+  s.parameters = source;
+  s.attempts = max_feedbacks + 1;
+  s.budget = budget;
+  s.target = target;
+  s.stop_at_target = stop_at_target;
+  return s;
+}
+
+std::vector<PluginKind> ProgramSearchNeeds(ParameterSource source) {
+  std::vector<PluginKind> kinds = {PluginKind::kLlm, PluginKind::kSolver, PluginKind::kSimulator,
+                                   PluginKind::kEnvironment, PluginKind::kTask};
+  if (source != ParameterSource::kNone) kinds.push_back(PluginKind::kOptimizer);
+  return kinds;
+}
+
+FeedbackInfo BuildFeedback(const AttemptSummary& attempt, double target, const Environment& environment,
+                           const fs::path& picture) {
+  FeedbackInfo info;
+  info.attempt = attempt.number;
+  info.best_params = attempt.best_params;
+  info.cost = attempt.best_cost;
+  info.target = target;
+  if (attempt.has_best) {
+    for (const auto& [name, value] : attempt.best.terms) {
+      info.cost_terms += (info.cost_terms.empty() ? "" : ", ") + name + " " + ShortNumberText(value);
+    }
+    if (!attempt.best.note.empty()) info.cost_terms += (info.cost_terms.empty() ? "" : "; ") + attempt.best.note;
+    if (!attempt.best.error.empty()) info.errors = attempt.best.error;
+  }
+  for (const auto& [kind, count] : attempt.failure_kinds) {
+    info.errors += (info.errors.empty() ? "" : "; ") + std::to_string(count) + " evaluations: " + kind;
+  }
+  const Scene& initial = environment.InitialScene();
+  info.final_state = environment.StateText(attempt.has_best && attempt.best.final_scene ? *attempt.best.final_scene : initial);
+  if (!picture.empty() && attempt.has_best && attempt.best.outcome &&
+      environment.Render(initial, *attempt.best.outcome, picture)) {
+    info.images.push_back(ImageContent{"image/png", Base64(ReadFile(picture))});
+  }
+  return info;
+}
+
+MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSettings& settings) {
+  const Experiment& experiment = context.experiment;
+  const RunSettings& run = experiment.settings.run;
+  RunRecord& record = context.record;
+  const bool optimise = settings.parameters != ParameterSource::kNone;
+  auto llm = context.Create<LlmBackend>();
+  auto environment = context.Create<Environment>();
+  auto solver = context.Create<TrajectorySolver>();
+  auto simulator = context.Create<Simulator>();
+  auto task = context.Create<Task>();
+  PluginPtr<Optimizer> optimizer;
+  if (optimise) optimizer = context.Create<Optimizer>();
+  PlanPipeline pipeline{*environment, *solver, *simulator, *task, run.solve_time_s,
+                        run.simulate_time_s ? *run.simulate_time_s : INFINITY};
+
+  const Scene& scene = environment->InitialScene();
+  const PromptTemplates prompts = PromptTemplates::Load(environment->PromptDirectory());
+  const Conversation first_prompt =
+      prompts.Initial(settings.prompt_style, environment->StateText(scene), task->Goal());
+  Conversation conversation = first_prompt;
+  TranscriptWriter transcript(record.directory() / "transcript.jsonl");
+  const double target = settings.target ? *settings.target : task->SuccessTarget();
+  ParallelEvaluator& evaluator = context.evaluator;
+  const Rng& root = context.rng;
+  const ParamPassing passing = settings.parameters == ParameterSource::kInitialGuess ? ParamPassing::kPositional
+                               : settings.parameters == ParameterSource::kDomain     ? ParamPassing::kKeyword
+                                                                                     : ParamPassing::kNone;
+  const StopCondition& stop = context.stop;
+
+  ProgressLine progress;
+  std::vector<AttemptSummary> attempts;
+  std::int64_t total_evaluations = 0;
+  int best_attempt = -1;
+  int answered = 0;
+  const auto start = Clock::now();
+
+  for (int a = 1; a <= settings.attempts; ++a) {
+    AttemptSummary attempt;
+    attempt.number = a;
+    const auto attempt_start = Clock::now();
+    if (stop.StopRequested()) {
+      LogWarning("attempt " + std::to_string(a) + " not started: the run was stopped");
+      break;
+    }
+    const LlmReply reply = llm->Complete(conversation, stop);
+    transcript.Append(conversation, reply, experiment.Plugin(PluginKind::kLlm)->name);
+    if (!reply) {
+      attempt.status = "llm_error";
+      attempt.error = std::string(ToString(reply.status)) + ": " + reply.error;
+      LogError("attempt " + std::to_string(a) + ": the LLM did not answer: " + attempt.error);
+      attempts.push_back(attempt);
+      break;
+    }
+    ++answered;
+    conversation.push_back({"assistant", reply.text, {}});
+    auto fail = [&](const std::string& status, const std::string& error) {
+      attempt.status = status;
+      attempt.error = error;
+      LogWarning("attempt " + std::to_string(a) + ": " + error);
+      attempts.push_back(attempt);
+      if (!settings.feedback) {
+        conversation = first_prompt;
+      } else if (a < settings.attempts) {
+        conversation.push_back(prompts.ErrorFeedback(a, error));
+      }
+    };
+    const std::optional<std::string> code = ExtractCode(reply.text);
+    if (!code) {
+      fail("no_code", "the reply has no ```python block; reply with the complete program in one");
+      continue;
+    }
+    ProgramSpec spec;
+    spec.code = *code;
+    spec.state = environment->ProgramStateOf(scene);
+    spec.skills = environment->SkillNames();
+    spec.limits.cpu_seconds = run.program_cpu_s;
+    spec.limits.memory_mb = run.program_memory_mb;
+    spec.max_workers = evaluator.workers();
+    Program::LoadResult loaded = Program::Load(spec);
+    if (loaded.error) {
+      fail("program_error", loaded.error.message);
+      continue;
+    }
+    Program& program = *loaded.program;
+    ProgramParameters params;
+    if (settings.parameters == ParameterSource::kInitialGuess) params = program.InitialGuess(stop);
+    if (settings.parameters == ParameterSource::kDomain) params = program.Domain(stop);
+    if (params.error) {
+      fail("program_error", params.error.message);
+      continue;
+    }
+
+    // One evaluation: plan -> compile -> solve and simulate per segment -> outcome -> cost.
+    const EvaluationFunction evaluate = [&](const std::vector<double>& x, std::int64_t) {
+      const auto t0 = Clock::now();
+      const PlanResult plan = program.Plan(x, passing, stop);
+      const double program_s = Since(t0);
+      Evaluation e;
+      if (plan.error) {
+        e.ok = false;
+        e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
+      } else {
+        e = ToEvaluation(EvaluatePlan(pipeline, plan.actions, scene, run.penalty, stop));
+      }
+      e.program_s = program_s;
+      return e;
+    };
+    auto keep = [&](const std::vector<Evaluation>& batch) {
+      record.AppendEvaluations(a, batch);
+      for (const Evaluation& r : batch) {
+        attempt.costs.push_back(r.value);
+        attempt.program_s += r.program_s;
+        attempt.solve_s += r.solve_s;
+        attempt.simulate_s += r.simulate_s;
+        attempt.cost_s += r.cost_s;
+        if (!r.ok || !r.error.empty()) {
+          ++attempt.failures;
+          ++attempt.failure_kinds[r.error.substr(0, 120)];
+        }
+      }
+    };
+
+    Evaluation best;
+    bool evaluated = false;
+    if (!optimise) {
+      const std::vector<Evaluation> batch = evaluator.Evaluate({std::vector<double>{}}, 0, evaluate, run.penalty);
+      keep(batch);
+      attempt.evaluations = 1;
+      best = batch[0];
+      evaluated = true;
+    } else {
+      OptimizerProblem problem;
+      problem.x0 = params.x0;
+      problem.lower = params.lower;
+      problem.upper = params.upper;
+      problem.budget = settings.budget;
+      if (settings.stop_at_target) problem.target = target;
+      const MinimizeResult r =
+          Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
+                   [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
+                     keep(batch);
+                     progress.Update("attempt " + std::to_string(a) + ": " + std::to_string(o.evaluations()) + "/" +
+                                     std::to_string(problem.budget) + " evaluations, best " +
+                                     ShortNumberText(o.best().value));
+                   },
+                   stop);
+      progress.Finish();
+      attempt.evaluations = r.evaluations;
+      for (const StopReason& sr : r.stop_reasons) attempt.stop_reasons.push_back(sr.name);
+      best = r.best_evaluation;
+      evaluated = r.has_best;
+    }
+    total_evaluations += attempt.evaluations;
+    attempt.wall_s = Since(attempt_start);
+    attempt.status = "ok";
+    attempt.best_cost = evaluated ? best.value : INFINITY;
+    attempt.best_params = optimise && evaluated ? program.ParamsToJson(best.x) : std::string("null");
+    attempt.has_best = evaluated && best.ok;
+    attempt.best = std::move(best);
+    if (optimise && !attempt.costs.empty() &&
+        !PlotCosts(record.directory() / ("cost_attempt_" + std::to_string(a) + ".png"),
+                   "cost over evaluations, attempt " + std::to_string(a), attempt.costs)) {
+      LogWarning("gnuplot is not available: no cost plot for attempt " + std::to_string(a));
+    }
+    LogInfo("attempt " + std::to_string(a) + ": best cost " + ShortNumberText(attempt.best_cost) + " after " +
+            std::to_string(attempt.evaluations) + " evaluations (target " + ShortNumberText(target) + ")");
+    attempts.push_back(std::move(attempt));
+    const AttemptSummary& stored = attempts.back();
+    if (best_attempt < 0 || stored.best_cost < attempts[static_cast<std::size_t>(best_attempt)].best_cost) {
+      best_attempt = static_cast<int>(attempts.size()) - 1;
+    }
+    if (stored.best_cost <= target) break;
+    if (!settings.feedback) {
+      conversation = first_prompt;
+    } else if (a < settings.attempts) {
+      const fs::path picture = record.directory() / ("camera_attempt_" + std::to_string(a) + ".png");
+      conversation.push_back(prompts.Feedback(BuildFeedback(stored, target, *environment, picture)));
+    }
+  }
+
+  RunResult result;
+  result.method = experiment.method();
+  result.seed = experiment.settings.seed;
+  result.task = experiment.Plugin(PluginKind::kTask)->name;
+  result.target = target;
+  const AttemptSummary* best = best_attempt >= 0 ? &attempts[static_cast<std::size_t>(best_attempt)] : nullptr;
+  MethodResult outcome;
+  outcome.best_cost = best ? best->best_cost : INFINITY;
+  outcome.success = best && best->best_cost <= target;
+  result.success = outcome.success;
+  if (best) result.best_cost = best->best_cost;
+  result.max_error = task->MaxError();
+  if (best) result.best_attempt = best->number;
+  result.attempts = static_cast<int>(attempts.size());
+  result.evaluations = total_evaluations;
+  result.wall_s = Since(start);
+  result.best_params_json = best ? best->best_params : "null";
+  if (best && best->has_best) {
+    result.cost_terms = best->best.terms;
+    if (best->best.outcome) {
+      result.outcome_json = best->best.outcome->ToJson();
+      if (environment->Render(scene, *best->best.outcome, record.directory() / "camera.png")) result.image = "camera.png";
+    }
+  }
+  json per_attempt = json::array();
+  for (const AttemptSummary& at : attempts) {
+    json o = {{"attempt", at.number}, {"status", at.status}, {"evaluations", at.evaluations}, {"failures", at.failures}};
+    o["best_cost"] = std::isfinite(at.best_cost) ? json(at.best_cost) : json(nullptr);
+    if (!at.error.empty()) o["error"] = at.error;
+    o["stop_reasons"] = at.stop_reasons;
+    o["wall_s"] = at.wall_s;
+    o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
+    per_attempt.push_back(o);
+  }
+  result.per_attempt_json = per_attempt.dump();
+  record.WriteResult(result);
+  if (answered == 0) {
+    outcome.status = "failed";
+    outcome.message = attempts.empty() ? "the run was stopped before the LLM was asked"
+                                       : "the LLM never answered: " + attempts.front().error;
+  }
+  return outcome;
+}
+
+}  // namespace mops

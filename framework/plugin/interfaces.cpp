@@ -1,0 +1,304 @@
+// The base-class halves of the plugin interfaces: argument checks, timing, result initialisation.
+#include <algorithm>
+#include <filesystem>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "mops/environment.hpp"
+#include "mops/error.hpp"
+#include "mops/llm_backend.hpp"
+#include "mops/simulator.hpp"
+#include "mops/task.hpp"
+#include "mops/stop.hpp"
+#include "mops/trajectory_solver.hpp"
+
+namespace mops {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::string_view ToString(LlmStatus status) {
+  switch (status) {
+    case LlmStatus::kNotSet: return "not_set";
+    case LlmStatus::kOk: return "ok";
+    case LlmStatus::kEmptyReply: return "empty_reply";
+    case LlmStatus::kRateLimited: return "rate_limited";
+    case LlmStatus::kTimeout: return "timeout";
+    case LlmStatus::kServerError: return "server_error";
+    case LlmStatus::kNotRecorded: return "not_recorded";
+  }
+  return "unknown";
+}
+
+LlmReply LlmBackend::Complete(const Conversation& conversation, const StopCondition& stop) {
+  if (conversation.empty()) throw UsageError("LlmBackend::Complete: the conversation is empty");
+  for (const ChatMessage& m : conversation) {
+    if (m.role != "system" && m.role != "user" && m.role != "assistant") {
+      throw UsageError("LlmBackend::Complete: unknown message role '" + m.role +
+                       "' (use system, user or assistant)");
+    }
+  }
+  LlmReply reply;
+  const auto start = std::chrono::steady_clock::now();
+  if (stop.StopRequested()) {
+    reply.status = LlmStatus::kTimeout;
+    reply.error = stop.Cancelled() ? "the run was stopped before the request" : "the run's time limit was reached";
+    return reply;
+  }
+  DoComplete(conversation, stop, &reply);
+  reply.latency_s = SecondsSince(start);
+  if (reply.status == LlmStatus::kNotSet && reply.error.empty()) {
+    reply.error = "the backend returned without setting a status";
+  }
+  if (reply.status == LlmStatus::kOk && reply.text.empty()) {
+    reply.status = LlmStatus::kEmptyReply;
+    reply.error = "the reply has no content";
+  }
+  return reply;
+}
+
+std::string_view ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kNotSet: return "not_set";
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kTimeLimit: return "time_limit";
+    case SolveStatus::kNumericalFailure: return "numerical_failure";
+  }
+  return "unknown";
+}
+
+SolveResult TrajectorySolver::Solve(const TrajectoryProblem& problem, const Trajectory* warm_start,
+                                   const StopCondition& stop) const {
+  SolveResult result;
+  const auto start = std::chrono::steady_clock::now();
+  DoSolve(problem, warm_start, stop, &result);
+  result.seconds = SecondsSince(start);
+  if (result.status == SolveStatus::kNotSet && result.message.empty()) {
+    result.message = "the solver returned without setting a status";
+  }
+  return result;
+}
+
+std::string_view ToString(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::kNotSet: return "not_set";
+    case SimulationStatus::kOk: return "ok";
+    case SimulationStatus::kDiverged: return "diverged";
+    case SimulationStatus::kFailed: return "failed";
+    case SimulationStatus::kStopped: return "stopped";
+  }
+  return "unknown";
+}
+
+const FrameTrace* Rollout::Trace(std::string_view frame) const {
+  for (const FrameTrace& t : traces) {
+    if (t.frame == frame) return &t;
+  }
+  return nullptr;
+}
+
+void Rollout::Append(const Rollout& next) {
+  const int offset = executed.steps;
+  if (executed.dofs == 0) executed.dofs = next.executed.dofs;
+  executed.dt = next.executed.dt;
+  executed.q.insert(executed.q.end(), next.executed.q.begin(), next.executed.q.end());
+  executed.steps += next.executed.steps;
+  if (traces.size() < next.traces.size()) traces.resize(next.traces.size());
+  for (std::size_t i = 0; i < next.traces.size(); ++i) {
+    if (traces[i].frame.empty()) traces[i].frame = next.traces[i].frame;
+    traces[i].poses.insert(traces[i].poses.end(), next.traces[i].poses.begin(), next.traces[i].poses.end());
+  }
+  for (ContactInterval c : next.contacts) {
+    c.first_step += offset;
+    c.last_step += offset;
+    // A contact that lasts over the boundary is one interval.
+    auto joined = std::find_if(contacts.begin(), contacts.end(), [&](const ContactInterval& o) {
+      return o.a == c.a && o.b == c.b && o.last_step == offset - 1 && c.first_step == offset;
+    });
+    if (joined != contacts.end()) {
+      joined->last_step = c.last_step;
+      if (!joined->normal_force.empty() || !c.normal_force.empty()) {
+        joined->normal_force.resize(static_cast<std::size_t>(offset - joined->first_step), 0.0);
+        joined->normal_force.insert(joined->normal_force.end(), c.normal_force.begin(), c.normal_force.end());
+      }
+    } else {
+      contacts.push_back(std::move(c));
+    }
+  }
+  joint_torques.insert(joint_torques.end(), next.joint_torques.begin(), next.joint_torques.end());
+  max_tracking_error = std::max(max_tracking_error, next.max_tracking_error);
+  final_q = next.final_q;
+  bodies = next.bodies;
+  seconds += next.seconds;
+  if (status == SimulationStatus::kOk || status == SimulationStatus::kNotSet) {
+    status = next.status;
+    message = next.message;
+  }
+}
+
+Rollout Simulator::Simulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
+                            const StopCondition& stop) const {
+  if (trajectory.q.size() != static_cast<std::size_t>(trajectory.steps) * trajectory.dofs) {
+    throw UsageError("Simulator::Simulate: trajectory has " + std::to_string(trajectory.q.size()) +
+                     " values, expected steps × dofs = " + std::to_string(trajectory.steps * trajectory.dofs));
+  }
+  if (trajectory.steps > 0 && trajectory.dofs != scene.robot().dofs()) {
+    throw UsageError("Simulator::Simulate: trajectory has " + std::to_string(trajectory.dofs) + " joints, the robot " +
+                     std::to_string(scene.robot().dofs()));
+  }
+  for (const std::string& f : observe.frames) (void)scene.WorldPose(f);  // throws ConfigError naming it
+  for (const auto& [a, b] : observe.contact_pairs) {
+    (void)scene.WorldPose(a);
+    (void)scene.BodyIndex(b);
+  }
+  Rollout rollout;
+  const auto start = std::chrono::steady_clock::now();
+  DoSimulate(scene, trajectory, observe, stop, &rollout);
+  rollout.seconds = SecondsSince(start);
+  if (rollout.status == SimulationStatus::kNotSet && rollout.message.empty()) {
+    rollout.message = "the simulator returned without setting a status";
+  }
+  if (rollout.status == SimulationStatus::kOk && rollout.traces.size() != observe.frames.size()) {
+    rollout.status = SimulationStatus::kFailed;
+    rollout.message = "the simulator returned " + std::to_string(rollout.traces.size()) + " traces for " +
+                      std::to_string(observe.frames.size()) + " observed frames";
+  }
+  return rollout;
+}
+
+Outcome::~Outcome() = default;
+
+bool Environment::Render(const Scene&, const Outcome&, const std::filesystem::path&) const { return false; }
+
+std::shared_ptr<const Outcome> Environment::Interpret(const Scene& scene, const PlanExecution& plan,
+                                                      const Rollout& rollout) const {
+  if (plan.steps.size() != plan.actions.size() || plan.statuses.size() != plan.actions.size()) {
+    throw UsageError("Environment::Interpret: the plan execution needs steps and a status per action");
+  }
+  std::shared_ptr<const Outcome> outcome = DoInterpret(scene, plan, rollout);
+  if (!outcome) throw Error("the environment returned no outcome");
+  return outcome;
+}
+
+std::vector<std::string> Environment::SkillNames() const {
+  std::vector<std::string> names;
+  for (const SkillInfo& s : Skills()) names.push_back(s.name);
+  return names;
+}
+
+CompileResult Environment::Compile(const std::vector<Action>& actions, const Scene& scene) const {
+  CompileResult result;
+  const std::vector<SkillInfo> skills = Skills();
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    bool known = false;
+    for (const SkillInfo& s : skills) known |= s.name == actions[i].name;
+    if (!known) {
+      std::string names;
+      for (const SkillInfo& s : skills) names += (names.empty() ? "" : ", ") + s.name;
+      result.error = "action " + std::to_string(i) + " ('" + actions[i].name +
+                     "') is not a skill of this environment; skills: " + names;
+      return result;
+    }
+  }
+  DoCompile(actions, scene, &result);
+  if (!result.ok && result.error.empty()) result.error = "the environment could not compile the plan";
+  for (const Segment& s : result.segments) {
+    if (result.ok && (s.action < 0 || static_cast<std::size_t>(s.action) >= actions.size())) {
+      result.ok = false;
+      result.error = "the environment compiled a segment for action " + std::to_string(s.action) + " of a plan of " +
+                     std::to_string(actions.size());
+    }
+  }
+  return result;
+}
+
+double Task::MaxError() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+double NormalisedPerformance(double error, double max_error) {
+  if (std::isnan(error) || std::isnan(max_error) || max_error <= 0) return std::numeric_limits<double>::quiet_NaN();
+  const double e = std::max(error, 0.0);
+  return std::clamp(1 - std::log1p(e) / std::log1p(max_error), 0.0, 1.0);
+}
+
+CostReport Task::Cost(const Outcome& outcome) const {
+  CostReport report;
+  DoCost(outcome, &report);
+  if (std::isnan(report.total)) {
+    throw Error("task cost is NaN" + (report.note.empty() ? std::string() : " (" + report.note + ")"));
+  }
+  return report;
+}
+
+}  // namespace mops
+
+namespace mops {
+
+StopCondition StopCondition::After(double seconds) { return StopCondition().Within(seconds); }
+
+StopCondition StopCondition::Cancellable() {
+  StopCondition c;
+  c.flag_ = std::make_shared<std::atomic<bool>>(false);
+  return c;
+}
+
+StopCondition StopCondition::Within(double seconds) const {
+  StopCondition c = *this;
+  if (std::isfinite(seconds)) {
+    const auto now = Clock::now();
+    const double capped = std::clamp(seconds, 0.0, 1e9);  // ~30 years: no overflow of the clock
+    const auto d = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(capped));
+    c.deadline_ = std::min(c.deadline_, d);
+  }
+  return c;
+}
+
+void StopCondition::RequestStop() const {
+  if (flag_) flag_->store(true, std::memory_order_relaxed);
+}
+
+bool StopCondition::StopRequested() const {
+  if (Cancelled()) return true;
+  return HasDeadline() && Clock::now() >= deadline_;
+}
+
+double StopCondition::SecondsLeft() const {
+  if (Cancelled()) return 0;
+  if (!HasDeadline()) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, std::chrono::duration<double>(deadline_ - Clock::now()).count());
+}
+
+}  // namespace mops
+
+#include "mops/experiment.hpp"
+#include "mops/method.hpp"
+
+namespace mops {
+
+const PluginSelection& MethodContext::Selection(PluginKind kind) const {
+  const PluginSelection* s = experiment.Plugin(kind);
+  if (s == nullptr) {
+    throw PluginError("method '" + experiment.method() + "' asked for a " + std::string(PluginKindName(kind)) +
+                      " plugin, but the experiment has no '" + std::string(PluginKindName(kind)) +
+                      "' section (the method should list it in Needs())");
+  }
+  return *s;
+}
+
+MethodResult Method::Run(MethodContext& context) {
+  MethodResult result;
+  DoRun(context, &result);
+  if (result.status != "completed" && result.status != "failed") {
+    result.message = "the method returned status '" + result.status + "'";
+    result.status = "failed";
+  }
+  return result;
+}
+
+}  // namespace mops

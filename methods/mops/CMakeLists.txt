@@ -1,0 +1,1 @@
+mops_add_plugin(mops_method_mops SOURCES mops.cpp)

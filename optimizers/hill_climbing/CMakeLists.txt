@@ -1,0 +1,1 @@
+mops_add_plugin(mops_optimizer_hill_climbing SOURCES hill_climbing.cpp)

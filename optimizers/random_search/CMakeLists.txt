@@ -1,0 +1,1 @@
+mops_add_plugin(mops_optimizer_random_search SOURCES random_search.cpp)

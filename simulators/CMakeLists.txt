@@ -1,0 +1,2 @@
+# Simulator plugins (level 3: play a trajectory, report a domain-free rollout).
+add_subdirectory(kinematic)

@@ -1,0 +1,1 @@
+mops_add_plugin(mops_simulator_kinematic SOURCES kinematic.cpp)

@@ -1,0 +1,3 @@
+# Trajectory solver plugins (level 3).
+add_subdirectory(aula)
+add_subdirectory(ipopt)
