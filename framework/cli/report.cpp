@@ -289,7 +289,7 @@ int RunReport(const std::string& sweep_dir) {
     const json r = json::parse(ReadFile(result));
     Group& g = groups[key];
     if (g.runs == 0) {
-      g.task = r.value("task", std::string());
+      g.task = r.contains("task") && r["task"].is_string() ? r["task"].get<std::string>() : std::string();
       std::vector<std::string> rest;
       for (const std::string& p : parts) {
         if (p.rfind("task=", 0) != 0) rest.push_back(p);

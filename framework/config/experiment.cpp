@@ -288,6 +288,20 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
     }
     experiment.Erase("defaults");
   }
+  // A group key of the experiment with a name for its value picks that preset, like defaults:
+  // `method: mops` is `defaults: {method: mops}` (command-line group=name overrides still win).
+  for (const std::string& group : ConfigGroups()) {
+    const ConfigNode::Entry* e = experiment.FindEntry(group);
+    if (e != nullptr && e->value.IsScalar()) {
+      if (e->value.scalar().empty()) {
+        problems.push_back(Diagnostic{e->value.location(), "'" + group + "' is empty: name a preset of configs/" + group +
+                                                               "/ or give '" + group + ": {plugin: <name>}'"});
+      } else {
+        choose(group, Choice{e->value.scalar(), e->value.location()});
+      }
+      experiment.Erase(group);
+    }
+  }
   std::vector<Override> remaining;
   for (const Override& o : overrides) {
     const bool group_choice = (o.path.size() == 1 && IsGroup(o.path[0]) && o.value.IsScalar()) ||
@@ -424,6 +438,11 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
       }
     }
     const ConfigNode* plugin = section.Find("plugin");
+    ConfigNode default_method;
+    if (kind == PluginKind::kMethod && plugin == nullptr) {  // options for the default method
+      default_method = ConfigNode::Scalar(kDefaultMethod, section.location());
+      plugin = &default_method;
+    }
     if (plugin == nullptr || !plugin->IsScalar() || plugin->scalar().empty()) {
       problems.push_back(Diagnostic{plugin ? plugin->location() : section.location(),
                                     "'" + group + ".plugin' must name a " + group + " plugin; available: " +

@@ -104,7 +104,7 @@ TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
 }
 
 TEST_F(Cli, ValidateChecksEveryRunOfASweep) {
-  dir_.Write("configs/experiments/base.yaml", "defaults: {optimizer: cmaes}\nrun: {budget: 50}\n");
+  dir_.Write("configs/experiments/base.yaml", "defaults: {optimizer: cmaes}\nmethod: {plugin: bbo, options: {budget: 50}}\n");
   const fs::path good = dir_.Write("configs/sweeps/s.yaml",
                                    "base: ../experiments/base.yaml\nseeds: [1, 2, 3]\naxes:\n"
                                    "  optimizer: [cmaes, random_search]\n");
@@ -120,7 +120,7 @@ TEST_F(Cli, ValidateChecksEveryRunOfASweep) {
 
 TEST_F(Cli, RunPrintsTheRunDirectoryAndRecordsTheRun) {
   const fs::path file = dir_.Write("configs/experiments/tiny.yaml",
-                                   "defaults: {optimizer: cmaes}\nrun: {budget: 40}\nbenchmark: {dimension: 3}\n");
+                                   "defaults: {optimizer: cmaes}\nmethod: {plugin: bbo, options: {budget: 40, dimension: 3}}\n");
   const fs::path out = dir_.path() / "out";
   auto r = RunCli({"run", file.string(), "seed=4", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -237,8 +237,8 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   testing::TempDir dir;
   dir.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\n");
   dir.Write("configs/optimizer/random_search.yaml", "plugin: random_search\n");
-  dir.Write("configs/experiments/base.yaml", "method: bbo\ndefaults: {optimizer: cmaes}\nrun: {budget: 60}\n"
-                                             "benchmark: {function: sphere, dimension: 3, x0: 1}\n");
+  dir.Write("configs/experiments/base.yaml", "defaults: {optimizer: cmaes}\n"
+                                             "method: {plugin: bbo, options: {budget: 60, function: sphere, dimension: 3, x0: 1}}\n");
   const auto sweep = dir.Write("configs/sweeps/s.yaml", "base: ../experiments/base.yaml\nseeds: [1, 2]\n"
                                                         "axes:\n  optimizer: [cmaes, random_search]\n");
   const std::string out = (dir.path() / "sweep").string();
@@ -295,7 +295,7 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   r = testing::RunCli({"sweep", sweep.string(), "--out", out});
   EXPECT_NE(r.err.find("4 runs already completed; 0 to run"), std::string::npos) << r.err;
   // A bad axis value fails before any run.
-  const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  run.budget: [10, -1]\n");
+  const auto bad = dir.Write("configs/sweeps/b.yaml", "base: ../experiments/base.yaml\naxes:\n  method.options.budget: [10, -1]\n");
   r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(fs::exists(dir.path() / "bad" / "run_0"));

@@ -33,9 +33,10 @@ const std::string kStar = R"(    ```python
 )";
 
 std::string Experiment(const std::string& method, const std::string& replies, int budget) {
-  return "method: " + method + "\nseed: 3\ndefaults: {optimizer: cmaes, solver: aula, simulator: kinematic}\n"
+  return "seed: 3\ndefaults: {optimizer: cmaes, solver: aula, simulator: kinematic}\n"
          "llm: {plugin: replay, options: {transcript: " + replies + "}}\nenvironment: {plugin: draw}\n"
-         "task: {plugin: star}\nrun: {budget: " + std::to_string(budget) + ", max_feedbacks: 1, workers: 2}\n";
+         "task: {plugin: star}\nrun: {workers: 2}\n"
+         "method: {plugin: " + method + ", options: {budget: " + std::to_string(budget) + ", max_feedbacks: 1}}\n";
 }
 
 class MetaLoop : public ::testing::Test {
@@ -68,7 +69,7 @@ TEST_F(MetaLoop, ABrokenReplyIsFedBackAndTheRunIsRecorded) {
   EXPECT_NE(result["per_attempt"][0]["error"].get<std::string>().find("SyntaxError at program line 2"), std::string::npos);
   EXPECT_EQ(result["best_attempt"], 2);
   EXPECT_EQ(result["evaluations"], 40);
-  EXPECT_EQ(result["strokes"].size(), 10u);
+  EXPECT_EQ(result["outcome"]["strokes"].size(), 10u);
   EXPECT_EQ(result["best_params"]["offsets"].size(), 10u);
   EXPECT_LT(result["best_cost"].get<double>(), 100.0);
   // The second request carried the error back to the LLM.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "mops/draw/outcome.hpp"
 #include "mops/draw/skill.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "test_support.hpp"
@@ -27,22 +28,29 @@ PluginPtr<I> Make(const std::string& name, const std::string& yaml = "{}") {
 
 TEST(DrawPipeline, TheRecordedStarScoresAsTheReferenceSaysAndIsReallyDrawn) {
   auto env = Make<Environment>("draw");
+  auto env_commanded = Make<Environment>("draw", "{stroke_source: commanded}");
   auto aula = Make<TrajectorySolver>("aula");
-  auto commanded = Make<Simulator>("kinematic", "{stroke_source: commanded}");
-  auto executed = Make<Simulator>("kinematic");
+  auto kinematic = Make<Simulator>("kinematic");
   auto star = Make<Task>("star");
   const std::vector<Action> plan = StarPlan();
-  const PlanEvaluation c = EvaluatePlan(*env, *aula, *commanded, *star, plan, env->InitialScene(), 1e10);
+  const PlanEvaluation c = EvaluatePlan(PlanPipeline{*env_commanded, *aula, *kinematic, *star}, plan,
+                                        env->InitialScene(), 1e10);
   ASSERT_TRUE(c.error.empty()) << c.error;
   EXPECT_NEAR(c.cost.total, 41.58, 0.01);  // the reference's figure (§2.4), commanded mode
-  const PlanEvaluation e = EvaluatePlan(*env, *aula, *executed, *star, plan, env->InitialScene(), 1e10);
+  const PlanEvaluation e = EvaluatePlan(PlanPipeline{*env, *aula, *kinematic, *star}, plan, env->InitialScene(), 1e10);
   ASSERT_TRUE(e.error.empty()) << e.error;
-  ASSERT_EQ(e.rollout.strokes.size(), 10u) << "the pen must touch the board once per line";
+  const auto& executed = dynamic_cast<const draw::DrawOutcome&>(*e.outcome).strokes;
+  const auto& commanded = dynamic_cast<const draw::DrawOutcome&>(*c.outcome).strokes;
+  ASSERT_EQ(executed.size(), 10u) << "the pen must touch the board once per line";
+  // The rollout is domain-free: the pen tip's trace, one per step, and its contacts with the board.
+  ASSERT_NE(e.rollout.Trace("pen_tip"), nullptr);
+  EXPECT_EQ(static_cast<int>(e.rollout.Trace("pen_tip")->poses.size()), e.trajectory.steps);
+  EXPECT_EQ(e.rollout.contacts.size(), 10u) << "one contact interval per line, joined across segments";
   double gap = 0;
   for (std::size_t i = 0; i < 10; ++i) {
-    EXPECT_EQ(e.rollout.strokes[i].action, static_cast<int>(i));
-    gap = std::max(gap, (e.rollout.strokes[i].pixel_start - c.rollout.strokes[i].pixel_start).norm());
-    gap = std::max(gap, (e.rollout.strokes[i].pixel_vector - c.rollout.strokes[i].pixel_vector).norm());
+    EXPECT_EQ(executed[i].action, static_cast<int>(i));
+    gap = std::max(gap, (executed[i].pixel_start - commanded[i].pixel_start).norm());
+    gap = std::max(gap, (executed[i].pixel_vector - commanded[i].pixel_vector).norm());
   }
   EXPECT_LT(gap, 0.01) << "executed strokes lie within 0.01 px of the commanded ones";
   EXPECT_LT(std::abs(e.cost.total - c.cost.total), 0.01);  // so a perfect plan scores below its target

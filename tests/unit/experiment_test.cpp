@@ -17,7 +17,7 @@ class ExperimentTest : public ::testing::Test {
     dir_.Write("configs/optimizer/hc.yaml", "description: hill climbing\nplugin: hill_climbing\n");
     experiment_ = dir_.Write("configs/experiments/e.yaml",
                              "defaults:\n  optimizer: cmaes\nname: e\nseed: 3\n"
-                             "benchmark: {function: sphere, dimension: 3}\n"
+                             "method: {plugin: bbo, options: {function: sphere, dimension: 3}}\n"
                              "optimizer:\n  options:\n    popsize: 6\n");
   }
 
@@ -58,15 +58,16 @@ TEST_F(ExperimentTest, ValidatesAndResolvesEveryOption) {
   const Experiment e = ValidateExperiment(ComposeExperiment(experiment_, {}), BuiltinRegistry());
   EXPECT_EQ(e.settings.name, "e");
   EXPECT_EQ(e.settings.seed, 3);
-  EXPECT_EQ(e.settings.benchmark.dimension, 3);
+  EXPECT_EQ(e.Plugin(PluginKind::kMethod)->options().Find("dimension")->scalar(), "3");
   const PluginSelection* opt = e.Plugin(PluginKind::kOptimizer);
   ASSERT_NE(opt, nullptr);
   EXPECT_EQ(opt->name, "cmaes");
-  EXPECT_NE(opt->library.string().find("mops_optimizer_cmaes.so"), std::string::npos);
+  EXPECT_NE(opt->library_path.string().find("mops_optimizer_cmaes.so"), std::string::npos);
   const ConfigNode* resolved = e.resolved.Find("optimizer")->Find("options");
   ASSERT_NE(resolved->Find("tolfun"), nullptr);  // a default, made explicit
   EXPECT_EQ(resolved->Find("popsize")->scalar(), "6");
-  EXPECT_NE(e.resolved.Find("run")->Find("budget"), nullptr);
+  EXPECT_NE(e.resolved.Find("method")->Find("options")->Find("budget"), nullptr);
+  EXPECT_NE(e.resolved.Find("run")->Find("solve_time_s"), nullptr);
 }
 
 TEST_F(ExperimentTest, UnknownPresetListsAvailable) {
@@ -105,8 +106,12 @@ TEST_F(ExperimentTest, UnknownKeysWrongTypesAndRangesNameTheirPlace) {
   EXPECT_NE(m.find("bad.yaml:2:1: unknown key 'sed' in the top level. Did you mean 'seed'?"), std::string::npos) << m;
   m = ErrorOf("optimizer: {plugin: cmaes, option: {}}\n");
   EXPECT_NE(m.find("unknown key 'option' in 'optimizer'. Did you mean 'options'?"), std::string::npos) << m;
-  m = ErrorOf("optimizer: {plugin: cmaes}\n", {"run.budget=-5"});
-  EXPECT_NE(m.find("command-line override 'run.budget=-5': 'run.budget': value -5 is out of range"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\n", {"method.options.budget=-5"});
+  EXPECT_NE(m.find("command-line override 'method.options.budget=-5': 'method.options.budget' (method/bbo): value -5 is out of range"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\nmethod: ~\n");
+  EXPECT_NE(m.find("bad.yaml:2:9: 'method' is empty"), std::string::npos) << m;
+  m = ErrorOf("optimizer: {plugin: cmaes}\n", {"optimizer="});
+  EXPECT_NE(m.find("command-line override 'optimizer=': 'optimizer' is empty: pick a preset"), std::string::npos) << m;
 }
 
 TEST_F(ExperimentTest, MethodNeedsItsPlugins) {
@@ -141,32 +146,32 @@ class SweepTest : public ExperimentTest {
     ExperimentTest::SetUp();
     // A base without cmaes-only options, so that the optimizer axis can swap the preset.
     dir_.Write("configs/experiments/e.yaml",
-               "defaults:\n  optimizer: cmaes\nname: e\nbenchmark: {function: sphere, dimension: 3}\n");
+               "defaults:\n  optimizer: cmaes\nname: e\nmethod: {plugin: bbo, options: {function: sphere, dimension: 3}}\n");
   }
 };
 
 TEST_F(SweepTest, CrossAndZipExpansion) {
   const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
                                      "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"
-                                     "  optimizer: [cmaes, hc]\n  benchmark.dimension: [2, 4, 8]\n");
+                                     "  optimizer: [cmaes, hc]\n  method.options.dimension: [2, 4, 8]\n");
   const Sweep s = LoadSweep(sweep_file);
   ASSERT_EQ(s.runs.size(), 12u);
-  EXPECT_EQ(s.runs[0].label, "optimizer=cmaes,benchmark.dimension=2,seed=1");
-  EXPECT_EQ(s.runs[1].label, "optimizer=cmaes,benchmark.dimension=2,seed=2");
-  EXPECT_EQ(s.runs[11].label, "optimizer=hc,benchmark.dimension=8,seed=2");
+  EXPECT_EQ(s.runs[0].label, "optimizer=cmaes,method.options.dimension=2,seed=1");
+  EXPECT_EQ(s.runs[1].label, "optimizer=cmaes,method.options.dimension=2,seed=2");
+  EXPECT_EQ(s.runs[11].label, "optimizer=hc,method.options.dimension=8,seed=2");
   const std::vector<Experiment> runs = ValidateSweep(s, {}, BuiltinRegistry());
   ASSERT_EQ(runs.size(), 12u);
   EXPECT_EQ(runs[11].Plugin(PluginKind::kOptimizer)->name, "hill_climbing");
-  EXPECT_EQ(runs[11].settings.benchmark.dimension, 8);
+  EXPECT_EQ(runs[11].Plugin(PluginKind::kMethod)->options().Find("dimension")->scalar(), "8");
   EXPECT_EQ(runs[11].settings.seed, 2);
 
   const auto zip = dir_.Write("configs/sweeps/z.yaml",
                               "base: ../experiments/e.yaml\nmode: zip\naxes:\n  optimizer: [cmaes, hc]\n"
-                              "  benchmark.dimension: [2, 4]\n");
+                              "  method.options.dimension: [2, 4]\n");
   EXPECT_EQ(LoadSweep(zip).runs.size(), 2u);
   const auto bad_zip = dir_.Write("configs/sweeps/bz.yaml",
                                   "base: ../experiments/e.yaml\nmode: zip\naxes:\n  optimizer: [cmaes, hc]\n"
-                                  "  benchmark.dimension: [2]\n");
+                                  "  method.options.dimension: [2]\n");
   EXPECT_THROW(LoadSweep(bad_zip), ConfigError);
 }
 
@@ -175,31 +180,31 @@ TEST_F(SweepTest, CrossAndZipExpansion) {
 TEST_F(SweepTest, GroupsAndFixedOverrides) {
   const auto sweep_file = dir_.Write("configs/sweeps/g.yaml",
                                      "base: ../experiments/e.yaml\nseeds: [7]\n"
-                                     "overrides: {benchmark.x0: 0.5}\n"
+                                     "overrides: {method.options.x0: 0.5}\n"
                                      "groups:\n  problem:\n"
-                                     "    - {benchmark.function: sphere, benchmark.dimension: 2}\n"
-                                     "    - {benchmark.function: rosenbrock, benchmark.dimension: 4}\n"
+                                     "    - {method.options.function: sphere, method.options.dimension: 2}\n"
+                                     "    - {method.options.function: rosenbrock, method.options.dimension: 4}\n"
                                      "  pick:\n    - {optimizer: cmaes, optimizer.options.sigma0: 0.1}\n"
                                      "    - {optimizer.plugin: random_search}\n"
-                                     "axes:\n  run.budget: [10, 20]\n");
+                                     "axes:\n  method.options.budget: [10, 20]\n");
   const Sweep s = LoadSweep(sweep_file);
   ASSERT_EQ(s.runs.size(), 8u);
   // No one-segment key or plugin pick: the value is named by all its keys.
-  EXPECT_EQ(s.runs[0].label, "benchmark.function=sphere,benchmark.dimension=2,optimizer=cmaes,run.budget=10,seed=7");
+  EXPECT_EQ(s.runs[0].label, "method.options.function=sphere,method.options.dimension=2,optimizer=cmaes,method.options.budget=10,seed=7");
   EXPECT_EQ(s.runs[3].label,
-            "benchmark.function=sphere,benchmark.dimension=2,optimizer=random_search,run.budget=20,seed=7");
+            "method.options.function=sphere,method.options.dimension=2,optimizer=random_search,method.options.budget=20,seed=7");
   const std::vector<Experiment> runs = ValidateSweep(s, {}, BuiltinRegistry());
   ASSERT_EQ(runs.size(), 8u);
-  EXPECT_EQ(runs[0].settings.benchmark.x0, 0.5);
+  EXPECT_EQ(runs[0].Plugin(PluginKind::kMethod)->options().Find("x0")->scalar(), "0.5");
   EXPECT_EQ(runs[0].resolved.Find("optimizer")->Find("options")->Find("sigma0")->scalar(), "0.1");
-  EXPECT_EQ(runs[7].settings.benchmark.function, "rosenbrock");
-  EXPECT_EQ(runs[7].settings.benchmark.dimension, 4);
+  EXPECT_EQ(runs[7].Plugin(PluginKind::kMethod)->options().Find("function")->scalar(), "rosenbrock");
+  EXPECT_EQ(runs[7].Plugin(PluginKind::kMethod)->options().Find("dimension")->scalar(), "4");
   EXPECT_EQ(runs[7].Plugin(PluginKind::kOptimizer)->name, "random_search");
-  EXPECT_EQ(runs[7].settings.run.budget, 20);
+  EXPECT_EQ(runs[7].Plugin(PluginKind::kMethod)->options().Find("budget")->scalar(), "20");
 
   const auto same = dir_.Write("configs/sweeps/same.yaml",
                                "base: ../experiments/e.yaml\ngroups:\n  pick:\n"
-                               "    - {optimizer: cmaes, run.budget: 5}\n    - {optimizer: cmaes, run.budget: 9}\n");
+                               "    - {optimizer: cmaes, method.options.budget: 5}\n    - {optimizer: cmaes, method.options.budget: 9}\n");
   try {
     LoadSweep(same);
     FAIL() << "two values with one label were accepted";
@@ -216,14 +221,14 @@ TEST_F(SweepTest, GroupsAndFixedOverrides) {
 TEST_F(SweepTest, BadAxisValueFailsBeforeAnyRunNamingTheSweepLine) {
   const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
                                      "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"
-                                     "  benchmark.dimension: [2, -4]\n");
+                                     "  method.options.dimension: [2, -4]\n");
   try {
     ValidateSweep(LoadSweep(sweep_file), {}, BuiltinRegistry());
     FAIL();
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("s.yaml:4:28: 'benchmark.dimension': value -4 is out of range"), std::string::npos) << m;
-    EXPECT_NE(m.find("[in run 2 (benchmark.dimension=-4,seed=1) and 1 more]"), std::string::npos) << m;
+    EXPECT_NE(m.find("s.yaml:4:33: 'method.options.dimension' (method/bbo): value -4 is out of range"), std::string::npos) << m;
+    EXPECT_NE(m.find("[in run 2 (method.options.dimension=-4,seed=1) and 1 more]"), std::string::npos) << m;
   }
 }
 

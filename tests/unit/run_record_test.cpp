@@ -40,8 +40,8 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
   TempDir dir;
   dir.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\n");
   const fs::path file = dir.Write("configs/experiments/e.yaml",
-                                  "defaults: {optimizer: cmaes}\nseed: 5\nrun: {budget: 300, workers: 2}\n"
-                                  "benchmark: {function: sphere, dimension: 4, x0: 1, target: 1e-30}\n"
+                                  "defaults: {optimizer: cmaes}\nseed: 5\nrun: {workers: 2}\n"
+                                  "method: {plugin: bbo, options: {function: sphere, dimension: 4, x0: 1, target: 1e-30, budget: 300}}\n"
                                   "optimizer: {options: {sigma0: 0.5}}\n");
   const Experiment e = ValidateExperiment(ComposeExperiment(file, ParseOverrides({"seed=6"})), BuiltinRegistry());
   const RunOutcome out = RunExperiment(e, BuiltinRegistry(), RunRequest{dir.path() / "run", "mops run e.yaml seed=6"});
@@ -53,8 +53,11 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
   EXPECT_EQ(run["status"], "completed");
   EXPECT_EQ(run["seed"], 6);
   EXPECT_EQ(run["overrides"][0], "seed=6");
-  EXPECT_EQ(run["plugins"][0]["name"], "cmaes");
-  EXPECT_FALSE(run["plugins"][0]["fingerprint"].get<std::string>().empty());
+  EXPECT_EQ(run["plugins"][0]["kind"], "method");
+  EXPECT_EQ(run["plugins"][0]["name"], "bbo");
+  EXPECT_EQ(run["plugins"][1]["name"], "cmaes");
+  EXPECT_FALSE(run["plugins"][1]["fingerprint"].get<std::string>().empty());
+  EXPECT_EQ(run["summary"]["evaluations"], 300);
   EXPECT_GT(run["duration_s"].get<double>(), 0.0);
   EXPECT_FALSE(run["machine"]["cpu"].get<std::string>().empty());
   const auto result = nlohmann::json::parse(ReadFile(out.directory / "result.json"));
@@ -75,7 +78,7 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
     std::ifstream in(csv_path);
     std::vector<std::string> rows;
     for (std::string line; std::getline(in, line);) {
-      // drop the timing column (index 4), keep everything else
+      // drop the timing columns (seconds … cost_s, indices 6 to 11), keep everything else
       std::vector<std::string> cells;
       std::size_t start = 0;
       while (true) {
@@ -84,7 +87,7 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
         if (comma == std::string::npos) break;
         start = comma + 1;
       }
-      cells.erase(cells.begin() + 4);
+      cells.erase(cells.begin() + 6, cells.begin() + 12);
       std::string joined;
       for (const auto& c : cells) joined += c + ",";
       rows.push_back(joined);
