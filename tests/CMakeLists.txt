@@ -69,7 +69,8 @@ mops_test_executable(mops_unit_tests
   unit/trajectory_problem_test.cpp
   unit/draw_cost_test.cpp
   unit/draw_skill_test.cpp
-  unit/draw_pipeline_test.cpp)
+  unit/draw_pipeline_test.cpp
+  unit/program_search_test.cpp)
 
 target_link_libraries(mops_unit_tests PRIVATE mops::draw)
 
@@ -78,6 +79,7 @@ mops_test_executable(mops_conformance_tests
   conformance/optimizer/optimizer_conformance.cpp
   conformance/solver/solver_conformance.cpp
   conformance/solver/aula_test.cpp
+  conformance/method/method_conformance.cpp
   conformance/simulator/simulator_conformance.cpp
   conformance/environment/environment_conformance.cpp
   conformance/task/task_conformance.cpp

@@ -38,7 +38,7 @@ def _on_cpu_limit(signum, frame):
 # The API of the reference release.
 
 class Action:
-    """Action(name, params): one skill call of a plan, e.g. Action("draw_line", [x0, y0, x1, y1])."""
+    """Action(name, params): one skill call of a plan: a skill of the environment and its parameters."""
 
     def __init__(self, name, params=None):
         self.name = name

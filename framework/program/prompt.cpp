@@ -35,11 +35,6 @@ std::string Number(double v) {
 
 }  // namespace
 
-const std::vector<std::string>& PromptMethods() {
-  static const std::vector<std::string> methods = {"mops", "proc3s", "cap"};
-  return methods;
-}
-
 std::string RenderTemplate(const std::string& text, const std::map<std::string, std::string>& values,
                            const std::string& source) {
   std::string out;
@@ -86,7 +81,20 @@ PromptTemplates PromptTemplates::Load(const fs::path& directory) {
   };
   read("header", true);
   read("skills", true);
-  for (const std::string& m : PromptMethods()) {
+  // The prompt styles are the role files the environment ships (role_mops.txt, …).
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(directory, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 9 && name.rfind("role_", 0) == 0 && e.path().extension() == ".txt") {
+      t.styles_.push_back(e.path().stem().string().substr(5));
+    }
+  }
+  std::sort(t.styles_.begin(), t.styles_.end());
+  if (t.styles_.empty()) {
+    throw ConfigError(SourceLocation{directory.string(), 0, 0},
+                      "no prompt style: the directory needs a role_<style>.txt per method style (role_mops.txt, …)");
+  }
+  for (const std::string& m : t.styles_) {
     read("role_" + m, true);
     read("rules_" + m, false);
     if (!read("user_" + m, false)) t.text_["user_" + m] = kDefaultUser;
@@ -132,9 +140,10 @@ const std::vector<PromptTemplates::Example>& PromptTemplates::Examples(const std
 
 Conversation PromptTemplates::Initial(const std::string& method, const std::string& state_text,
                                       const std::string& goal) const {
-  bool known = false;
-  for (const std::string& m : PromptMethods()) known |= m == method;
-  if (!known) throw UsageError("unknown prompt method '" + method + "'; methods: " + JoinNames(PromptMethods()));
+  if (std::find(styles_.begin(), styles_.end(), method) == styles_.end()) {
+    throw UsageError("unknown prompt style '" + method + "' for " + directory_.string() + " (it has role_<style>.txt for: " +
+                     JoinNames(styles_) + ")");
+  }
   const std::map<std::string, std::string> values = {{"state", state_text}, {"goal", goal}};
   auto part = [&](const std::string& stem) {
     const auto it = text_.find(stem);

@@ -13,7 +13,8 @@ const fs::path kSquare = fs::path(MOPS_SOURCE_DIR) / "tests/fixtures/prompts/squ
 
 TEST(Prompt, AssemblesEveryMethod) {
   const PromptTemplates t = PromptTemplates::Load(kSquare);
-  for (const std::string& method : PromptMethods()) {
+  EXPECT_EQ(t.Styles(), (std::vector<std::string>{"cap", "mops", "proc3s"}));  // its role_<style>.txt files
+  for (const std::string& method : t.Styles()) {
     const Conversation c = t.Initial(method, "DrawState(frames=[])", "draw a star");
     ASSERT_EQ(c.size(), 4u) << method;  // system, one example pair, the user message
     EXPECT_EQ(c[0].role, "system");
@@ -33,7 +34,7 @@ TEST(Prompt, AssemblesEveryMethod) {
 
 TEST(Prompt, EveryExampleIsCodeThatRuns) {
   const PromptTemplates t = PromptTemplates::Load(kSquare);
-  for (const std::string& method : PromptMethods()) {
+  for (const std::string& method : t.Styles()) {
     for (const auto& example : t.Examples(method)) {
       const auto code = ExtractCode(example.assistant);
       ASSERT_TRUE(code.has_value()) << method;
@@ -82,12 +83,21 @@ TEST(Prompt, FeedbackCarriesTheBestAttempt) {
 
 TEST(Prompt, TemplateErrorsNameTheFile) {
   testing::TempDir dir;
-  for (const char* f : {"header.txt", "skills.txt", "role_mops.txt", "role_proc3s.txt"}) dir.Write(f, "text\n");
+  for (const char* f : {"header.txt", "skills.txt"}) dir.Write(f, "text\n");
   try {
     PromptTemplates::Load(dir.path());
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("role_cap.txt: missing prompt template (required)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no prompt style: the directory needs a role_<style>.txt"), std::string::npos)
+        << e.what();
+  }
+  for (const char* f : {"role_mops.txt", "role_proc3s.txt"}) dir.Write(f, "text\n");
+  try {
+    PromptTemplates::Load(dir.path()).Initial("cap", "S", "G");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown prompt style 'cap'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("role_<style>.txt for: mops, proc3s"), std::string::npos) << e.what();
   }
   dir.Write("role_cap.txt", "line one\nthe goal is {{gaol}}\n");
   try {

@@ -1,8 +1,9 @@
-// Prompt assembly from an environment's template directory, per method (mops, proc3s, cap).
+// Prompt assembly from an environment's template directory, per prompt style (one per method kind
+// of program: mops, proc3s, cap; a new method may bring its own style, or reuse one).
 //
 //   <dir>/header.txt            who the robot is and what the scene looks like (every method)
 //   <dir>/skills.txt            the skills, with their exact signatures
-//   <dir>/role_<method>.txt     what the program must define for this method (required per method)
+//   <dir>/role_<method>.txt     what the program must define for this style (one file per style)
 //   <dir>/rules_<method>.txt    further rules (optional)
 //   <dir>/examples_<method>.yaml   in-context examples: a list of {user: …, assistant: …}
 //   <dir>/user_<method>.txt     the first user message (default "initial={{state}}\nGoal: {{goal}}")
@@ -21,9 +22,6 @@
 #include "mops/llm_backend.hpp"
 
 namespace mops {
-
-/// The methods of the paper.
-const std::vector<std::string>& PromptMethods();
 
 /// What a feedback message reports about the best evaluation of an attempt.
 struct FeedbackInfo {
@@ -48,10 +46,12 @@ class PromptTemplates {
   static PromptTemplates Load(const std::filesystem::path& directory);
 
   const std::filesystem::path& directory() const { return directory_; }
+  /// The prompt styles of the directory (its role_<style>.txt files), sorted.
+  const std::vector<std::string>& Styles() const { return styles_; }
   const std::vector<Example>& Examples(const std::string& method) const;
 
   /// System message, the examples as user/assistant turns, then the user message with the state and
-  /// the goal. Throws UsageError for an unknown method.
+  /// the goal. Throws UsageError for a style the directory has no role file for.
   Conversation Initial(const std::string& method, const std::string& state_text, const std::string& goal) const;
   /// The message sent after an attempt that did not reach its target.
   ChatMessage Feedback(const FeedbackInfo& info) const;
@@ -60,6 +60,7 @@ class PromptTemplates {
 
  private:
   std::filesystem::path directory_;
+  std::vector<std::string> styles_;
   std::map<std::string, std::string> text_;  // file stem -> text
   std::map<std::string, std::vector<Example>> examples_;
 };

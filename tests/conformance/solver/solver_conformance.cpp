@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "../plugin_conformance.hpp"
+#include "mops/panda.hpp"
 #include "mops/trajectory_problem.hpp"
 #include "mops/trajectory_solver.hpp"
 
@@ -13,23 +14,14 @@ using testing::BuiltinRegistry;
 
 MOPS_GENERIC_CONFORMANCE(SolverGeneric, TrajectorySolver);
 
-std::shared_ptr<RobotModel> Panda() {
-  static const std::shared_ptr<RobotModel> robot = [] {
-    auto m = std::make_shared<RobotModel>(
-        RobotModel::FromUrdfFile(std::string(MOPS_SOURCE_DIR) + "/assets/robots/panda/panda.urdf"));
-    m->Freeze("panda_finger_joint1", 0.01);
-    return m;
-  }();
+// The Panda where both domains put it (mops/panda.hpp), loaded once.
+std::shared_ptr<const RobotModel> Panda() {
+  static const std::shared_ptr<const RobotModel> robot = LoadPanda();
   return robot;
 }
 
-Pose Base() { return PoseFromXyzRpy({0, -0.2, 0.65}, {0, 0, M_PI / 2}); }
-
-Eigen::VectorXd Home() {
-  Eigen::VectorXd q(7);
-  q << 0, -0.5, 0, -2, 0, 2, -0.5;
-  return q;
-}
+Pose Base() { return PandaBase(); }
+Eigen::VectorXd Home() { return PandaHome(); }
 
 // A point-to-point motion of the tool to `target`, smooth, within the joint limits.
 TrajectoryProblem Reach(const Eigen::Vector3d& target, int steps = 20) {
