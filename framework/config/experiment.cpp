@@ -516,14 +516,14 @@ struct SweepSpec {
   std::string base;
   std::string name;
   std::string description;
-  std::string mode = "cross";
+  SweepMode mode = SweepMode::kCross;
   std::vector<int> seeds;
   static void Declare(OptionsDeclaration<SweepSpec>& d) {
     d.Add("base", &SweepSpec::base, "The experiment every run starts from, relative to the sweep file.").Required();
     d.Add("name", &SweepSpec::name, "Sweep name (default: the file name).");
     d.Add("description", &SweepSpec::description, "One line for people.");
-    d.Add("mode", &SweepSpec::mode, "How axes combine: every combination, or position by position.")
-        .OneOf({"cross", "zip"});
+    d.Add("mode", &SweepSpec::mode, {{"cross", SweepMode::kCross}, {"zip", SweepMode::kZip}},
+          "How axes combine: every combination, or position by position.");
     d.Add("seeds", &SweepSpec::seeds, "Seeds; every axis combination runs once per seed.").AtLeast(0);
   }
 };
@@ -650,7 +650,7 @@ Sweep LoadSweep(const fs::path& file) {
       }
     }
   }
-  if (sweep.mode == "zip" && !axes.empty()) {
+  if (sweep.mode == SweepMode::kZip && !axes.empty()) {
     for (const Axis& a : axes) {
       if (a.values.size() != axes.front().values.size()) {
         problems.push_back(Diagnostic{a.where, "mode zip needs axes of equal length: '" + a.name + "' has " +
@@ -665,7 +665,7 @@ Sweep LoadSweep(const fs::path& file) {
   std::vector<std::vector<std::size_t>> combos;
   if (axes.empty()) {
     combos.push_back({});
-  } else if (sweep.mode == "zip") {
+  } else if (sweep.mode == SweepMode::kZip) {
     for (std::size_t i = 0; i < axes.front().values.size(); ++i) combos.push_back(std::vector<std::size_t>(axes.size(), i));
   } else {
     std::vector<std::size_t> index(axes.size(), 0);

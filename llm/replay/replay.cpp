@@ -14,9 +14,11 @@
 namespace mops::llm {
 namespace {
 
+enum class Match { kSequence, kExact };
+
 struct ReplayOptions {
   std::filesystem::path transcript;
-  std::string match = "sequence";
+  Match match = Match::kSequence;
   int start = 0;
   static void Declare(OptionsDeclaration<ReplayOptions>& d) {
     d.Add("start", &ReplayOptions::start,
@@ -26,10 +28,9 @@ struct ReplayOptions {
           "A run's transcript.jsonl or a YAML file with a 'replies' list (relative to the config file).")
         .Required()
         .MustExist();
-    d.Add("match", &ReplayOptions::match,
+    d.Add("match", &ReplayOptions::match, {{"sequence", Match::kSequence}, {"exact", Match::kExact}},
           "sequence: the n-th request gets the n-th reply; exact: also require the request's messages to equal "
-          "the recorded ones.")
-        .OneOf({"sequence", "exact"});
+          "the recorded ones.");
   }
 };
 
@@ -83,7 +84,7 @@ class Replay final : public LlmBackend {
       return;
     }
     const TranscriptEntry& e = entries_[k];
-    if (options_.match == "exact" && !e.messages.empty()) {
+    if (options_.match == Match::kExact && !e.messages.empty()) {
       if (e.messages.size() != conversation.size()) {
         reply->status = LlmStatus::kNotRecorded;
         reply->error = "replay: request " + std::to_string(k + 1) + " has " + std::to_string(conversation.size()) +

@@ -15,6 +15,8 @@
 namespace mops::optimizers {
 namespace {
 
+enum class Restarts { kNone, kIpop };
+
 struct CmaesOptions {
   double sigma0 = 0.01;
   int popsize = 0;
@@ -25,7 +27,7 @@ struct CmaesOptions {
   int tolstagnation = 0;
   int maxiter = 0;
   double tolconditioncov = 1e14;
-  std::string restarts = "none";
+  Restarts restarts = Restarts::kNone;
   int max_restarts = 9;
   double incpopsize = 2.0;
 
@@ -47,8 +49,8 @@ struct CmaesOptions {
     d.Add("maxiter", &CmaesOptions::maxiter, "Generation limit; 0 = 100 + 150 (n+3)^2/sqrt(lambda).").AtLeast(0);
     d.Add("tolconditioncov", &CmaesOptions::tolconditioncov, "Stop when the condition number of C exceeds this.")
         .Above(1);
-    d.Add("restarts", &CmaesOptions::restarts, "Restart strategy after a stop criterion fires.")
-        .OneOf({"none", "ipop"});
+    d.Add("restarts", &CmaesOptions::restarts, {{"none", Restarts::kNone}, {"ipop", Restarts::kIpop}},
+          "Restart strategy after a stop criterion fires.");
     d.Add("max_restarts", &CmaesOptions::max_restarts, "IPOP: restarts at most.").AtLeast(0);
     d.Add("incpopsize", &CmaesOptions::incpopsize, "IPOP: population factor per restart.").AtLeast(1);
   }
@@ -276,7 +278,7 @@ class Cmaes final : public Optimizer {
       fired.emplace_back("numerical", "step size or mean is no longer finite");
     }
     if (fired.empty()) return;
-    if (options_.restarts == "ipop" && restarts_done_ < options_.max_restarts) {
+    if (options_.restarts == Restarts::kIpop && restarts_done_ < options_.max_restarts) {
       ++restarts_done_;
       lambda_ = static_cast<int>(std::ceil(lambda_ * options_.incpopsize));
       restart_log_ += (restart_log_.empty() ? "" : "; ") + std::string("restart ") + std::to_string(restarts_done_) +

@@ -12,8 +12,10 @@
 namespace mops::optimizers {
 namespace {
 
+enum class Mode { kProbabilistic, kPattern };
+
 struct HillClimbingOptions {
-  std::string mode = "probabilistic";
+  Mode mode = Mode::kProbabilistic;
   double sigma0 = 0.05;
   double temperature = 0.01;
   double cooling = 0.995;
@@ -21,10 +23,9 @@ struct HillClimbingOptions {
   double min_step = 1e-12;
 
   static void Declare(OptionsDeclaration<HillClimbingOptions>& d) {
-    d.Add("mode", &HillClimbingOptions::mode,
+    d.Add("mode", &HillClimbingOptions::mode, {{"probabilistic", Mode::kProbabilistic}, {"pattern", Mode::kPattern}},
           "probabilistic: random perturbations with step adaptation and annealed acceptance; "
-          "pattern: the reference's coordinate pattern search.")
-        .OneOf({"probabilistic", "pattern"});
+          "pattern: the reference's coordinate pattern search.");
     d.Add("sigma0", &HillClimbingOptions::sigma0, "Initial step size (the reference's pattern search uses 0.05).")
         .Above(0);
     d.Add("temperature", &HillClimbingOptions::temperature,
@@ -62,7 +63,7 @@ class HillClimbing final : public Optimizer {
       AddStopReason("tolx", "step size below min_step");
       return {};
     }
-    if (options_.mode == "pattern") {
+    if (options_.mode == Mode::kPattern) {
       std::vector<double> x = current_;
       x[dim_] += sign_ * step_;
       ClipToBounds(x);
@@ -83,7 +84,7 @@ class HillClimbing final : public Optimizer {
       current_value_ = values.front();
       return;
     }
-    if (options_.mode == "pattern") {
+    if (options_.mode == Mode::kPattern) {
       TellPattern(xs.front(), values.front());
       return;
     }

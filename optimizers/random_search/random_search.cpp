@@ -8,9 +8,11 @@
 namespace mops::optimizers {
 namespace {
 
+enum class Center { kX0, kBest };
+
 struct RandomSearchOptions {
   double sigma0 = 0.025;
-  std::string center = "x0";
+  Center center = Center::kX0;
   bool include_x0 = true;
   int batch = 16;
 
@@ -18,9 +20,8 @@ struct RandomSearchOptions {
     d.Add("sigma0", &RandomSearchOptions::sigma0,
           "Half-width of the sampling box around the centre (unbounded problems).")
         .Above(0);
-    d.Add("center", &RandomSearchOptions::center,
-          "Unbounded problems: sample around x0 (the reference) or around the best point so far.")
-        .OneOf({"x0", "best"});
+    d.Add("center", &RandomSearchOptions::center, {{"x0", Center::kX0}, {"best", Center::kBest}},
+          "Unbounded problems: sample around x0 (the reference) or around the best point so far.");
     d.Add("include_x0", &RandomSearchOptions::include_x0, "Evaluate x0 itself first (the reference does).");
     d.Add("batch", &RandomSearchOptions::batch, "Samples per batch (evaluated in parallel).").InRange(1, 1000000);
   }
@@ -37,7 +38,7 @@ class RandomSearch final : public Optimizer {
     const OptimizerProblem& p = problem();
     const std::size_t n = p.x0.size();
     const bool bounded = !p.lower.empty() && !p.upper.empty();
-    const std::vector<double>& center = options_.center == "best" && std::isfinite(best().value) ? best().x : p.x0;
+    const std::vector<double>& center = options_.center == Center::kBest && std::isfinite(best().value) ? best().x : p.x0;
     const int count = static_cast<int>(std::min<std::int64_t>(options_.batch, max_count));
     std::vector<std::vector<double>> xs;
     xs.reserve(static_cast<std::size_t>(count));

@@ -26,6 +26,12 @@
 namespace mops::solvers {
 namespace {
 
+enum class MuSchedule { kAlways, kAdaptive };
+
+enum class LinearSolver { kSparseNormalCholesky, kDenseNormalCholesky, kDenseQr };
+
+enum class SparseLibrary { kSuiteSparse, kEigenSparse };
+
 struct AulaOptions {
   double tolerance = 1e-4;
   int max_outer = 40;
@@ -34,9 +40,9 @@ struct AulaOptions {
   double mu_factor = 10;
   double mu_max = 1e9;
   double mu_ratio = 0.25;
-  std::string mu_schedule = "always";
-  std::string linear_solver = "sparse_normal_cholesky";
-  std::string sparse_library = "suite_sparse";
+  MuSchedule mu_schedule = MuSchedule::kAlways;
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
+  SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
   bool warm_start = false;
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
@@ -60,18 +66,17 @@ struct AulaOptions {
     d.Add("mu_factor", &AulaOptions::mu_factor, "Penalty growth factor (when it grows: mu_schedule).")
         .AtLeast(1);
     d.Add("mu_max", &AulaOptions::mu_max, "Largest penalty.").Above(0);
-    d.Add("mu_schedule", &AulaOptions::mu_schedule,
+    d.Add("mu_schedule", &AulaOptions::mu_schedule, {{"always", MuSchedule::kAlways}, {"adaptive", MuSchedule::kAdaptive}},
           "always: the penalty grows by mu_factor after every outer iteration that has not converged (as "
           "KOMO's augmented Lagrangian; measured fewest iterations on the benchmark problems); adaptive: "
-          "only when the violation fell by less than mu_ratio.")
-        .OneOf({"always", "adaptive"});
+          "only when the violation fell by less than mu_ratio.");
     d.Add("mu_ratio", &AulaOptions::mu_ratio,
           "adaptive: the penalty grows unless the violation fell below this fraction of the previous one.")
         .InRange(0, 1);
-    d.Add("linear_solver", &AulaOptions::linear_solver, "Ceres linear solver of the inner problems.")
-        .OneOf({"sparse_normal_cholesky", "dense_normal_cholesky", "dense_qr"});
-    d.Add("sparse_library", &AulaOptions::sparse_library, "Sparse Cholesky of sparse_normal_cholesky.")
-        .OneOf({"suite_sparse", "eigen_sparse"});
+    d.Add("linear_solver", &AulaOptions::linear_solver, {{"sparse_normal_cholesky", LinearSolver::kSparseNormalCholesky}, {"dense_normal_cholesky", LinearSolver::kDenseNormalCholesky}, {"dense_qr", LinearSolver::kDenseQr}},
+          "Ceres linear solver of the inner problems.");
+    d.Add("sparse_library", &AulaOptions::sparse_library, {{"suite_sparse", SparseLibrary::kSuiteSparse}, {"eigen_sparse", SparseLibrary::kEigenSparse}},
+          "Sparse Cholesky of sparse_normal_cholesky.");
     d.Add("limits_as_bounds", &AulaOptions::limits_as_bounds,
           "Treat joint-limit inequalities as bounds of the variables instead of constraint rows.");
     d.Add("bounds_line_search", &AulaOptions::bounds_line_search,
@@ -539,12 +544,12 @@ class Aula final : public TrajectorySolver {
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = options_.linear_solver == "dense_qr" ? ceres::DENSE_QR
-                            : options_.linear_solver == "dense_normal_cholesky"
+    so.linear_solver_type = options_.linear_solver == LinearSolver::kDenseQr ? ceres::DENSE_QR
+                            : options_.linear_solver == LinearSolver::kDenseNormalCholesky
                                 ? ceres::DENSE_NORMAL_CHOLESKY
                                 : ceres::SPARSE_NORMAL_CHOLESKY;
     so.sparse_linear_algebra_library_type =
-        options_.sparse_library == "suite_sparse" ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
+        options_.sparse_library == SparseLibrary::kSuiteSparse ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
     so.max_num_iterations = options_.max_inner;
     so.function_tolerance = options_.inner_function_tolerance;
     so.gradient_tolerance = 1e-12;
@@ -560,7 +565,7 @@ class Aula final : public TrajectorySolver {
                            options_.trust_region_radius);
     if (options_.inner_stop_decrease > 0) so.callbacks.push_back(&stop);
     double previous_violation = INFINITY;
-    const bool always = options_.mu_schedule == "always";
+    const bool always = options_.mu_schedule == MuSchedule::kAlways;
     double best_violation = INFINITY;
     int stalled = 0;
     int iterations = 0;

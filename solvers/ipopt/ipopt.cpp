@@ -20,19 +20,20 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+enum class HessianChoice { kExact, kGaussNewton, kLimitedMemory };
+
 struct IpoptOptions {
   double tolerance = 1e-4;
   int max_iterations = 500;
-  std::string hessian = "exact";
+  HessianChoice hessian = HessianChoice::kExact;
   std::string linear_solver = "mumps";
 
   static void Declare(OptionsDeclaration<IpoptOptions>& d) {
     d.Add("tolerance", &IpoptOptions::tolerance, "Constraint violation tolerance (IPOPT's constr_viol_tol).").Above(0);
     d.Add("max_iterations", &IpoptOptions::max_iterations, "IPOPT iterations at most.").InRange(1, 100000);
-    d.Add("hessian", &IpoptOptions::hessian,
+    d.Add("hessian", &IpoptOptions::hessian, {{"exact", HessianChoice::kExact}, {"gauss_newton", HessianChoice::kGaussNewton}, {"limited_memory", HessianChoice::kLimitedMemory}},
           "exact: the Lagrangian's Hessian (second derivatives by central differences of the analytic "
-          "gradients); gauss_newton: 2 J^T J of the cost terms only; limited_memory: IPOPT's L-BFGS.")
-        .OneOf({"exact", "gauss_newton", "limited_memory"});
+          "gradients); gauss_newton: 2 J^T J of the cost terms only; limited_memory: IPOPT's L-BFGS.");
     d.Add("linear_solver", &IpoptOptions::linear_solver, "IPOPT's linear solver (Debian's build has MUMPS).")
         .OneOf({"mumps"});
   }
@@ -284,8 +285,8 @@ class IpoptSolver final : public TrajectorySolver {
 
  protected:
   void DoSolve(const TrajectoryProblem& problem, const Trajectory*, const StopCondition& stop, SolveResult* result) const override {
-    const TrajectoryNlp::Hessian hessian = options_.hessian == "exact"          ? TrajectoryNlp::Hessian::kExact
-                                           : options_.hessian == "gauss_newton" ? TrajectoryNlp::Hessian::kGaussNewton
+    const TrajectoryNlp::Hessian hessian = options_.hessian == HessianChoice::kExact          ? TrajectoryNlp::Hessian::kExact
+                                           : options_.hessian == HessianChoice::kGaussNewton ? TrajectoryNlp::Hessian::kGaussNewton
                                                                                 : TrajectoryNlp::Hessian::kNone;
     Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(problem, hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

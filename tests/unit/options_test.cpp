@@ -18,7 +18,7 @@ struct Sample {
   double sigma0 = 0.1;
   int popsize = 0;
   bool active = true;
-  std::string mode = "fast";
+  enum class Mode { kFast, kExact } mode = Mode::kFast;
   std::vector<double> weights = {1, 2};
   std::optional<double> target;
   std::string path;
@@ -27,7 +27,7 @@ struct Sample {
     d.Add("sigma0", &Sample::sigma0, "Step size.").Above(0);
     d.Add("popsize", &Sample::popsize, "Population.").AtLeast(0);
     d.Add("active", &Sample::active, "Active update.");
-    d.Add("mode", &Sample::mode, "Mode.").OneOf({"fast", "exact"});
+    d.Add("mode", &Sample::mode, {{"fast", Mode::kFast}, {"exact", Mode::kExact}}, "Mode.");
     d.Add("weights", &Sample::weights, "Weights.").AtLeast(0);
     d.Add("target", &Sample::target, "Target or null.");
     d.Add("path", &Sample::path, "A required path.").Required();
@@ -57,7 +57,8 @@ TEST(Options, ParsesEveryTypeAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(s.sigma0, 0.5);
   EXPECT_EQ(s.popsize, 0);
   EXPECT_TRUE(s.active);
-  EXPECT_EQ(s.mode, "exact");
+  EXPECT_EQ(s.mode, Sample::Mode::kExact);
+  EXPECT_EQ(OptionsToNode(s).Find("mode")->scalar(), "exact");  // recorded by name
   EXPECT_EQ(s.weights, (std::vector<double>{3, 4.5}));
   ASSERT_TRUE(s.target.has_value());
   EXPECT_DOUBLE_EQ(*s.target, 1e-8);

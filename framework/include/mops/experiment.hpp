@@ -134,11 +134,14 @@ struct SweepRun {
   std::string label;                ///< "optimizer=cmaes,method.options.dimension=10,seed=1"
 };
 
+/// How a sweep's axes combine: every combination, or position by position.
+enum class SweepMode { kCross, kZip };
+
 struct Sweep {
   std::filesystem::path file;
   std::filesystem::path base;
   std::string name;
-  std::string mode = "cross";
+  SweepMode mode = SweepMode::kCross;
   std::vector<SweepRun> runs;
 };
 
