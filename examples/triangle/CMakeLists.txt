@@ -7,7 +7,7 @@ project(mops_triangle LANGUAGES CXX)
 
 find_package(mops CONFIG REQUIRED)
 
-mops_add_plugin(mops_task_triangle SOURCES triangle.cpp)
+mops_add_plugin(mops_task_triangle SOURCES triangle.cpp LIBRARIES mops::draw)
 
 option(TRIANGLE_BROKEN_COPY "Also build a copy with a wrong plugin API version (for the loader test)" OFF)
 if(TRIANGLE_BROKEN_COPY)

@@ -1,9 +1,9 @@
 # MOPS draws an equilateral triangle with the out-of-tree 'triangle' task. Presets come from the
 # installed mops (share/mops/configs); the task's plugin from MOPS_PLUGIN_PATH.
 description: MOPS draws an equilateral triangle (an out-of-tree task, replayed LLM)
-method: mops
 seed: 1
 defaults:
+  method: mops
   optimizer: cmaes
   solver: aula
   simulator: kinematic
@@ -15,6 +15,7 @@ environment:
   plugin: draw
 task:
   plugin: triangle
-run:
-  budget: 600
-  max_feedbacks: 1
+method:
+  options:
+    budget: 600
+    max_feedbacks: 1

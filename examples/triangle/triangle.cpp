@@ -1,11 +1,12 @@
 // An out-of-tree task plugin for the drawing domain: an equilateral triangle. It is built against
-// an installed mops only (find_package(mops)), dropped on MOPS_PLUGIN_PATH and named in YAML; the
-// host is not rebuilt. See docs/authoring-plugins.md.
+// an installed mops only (find_package(mops): mops::sdk and the drawing domain's SDK mops::draw),
+// dropped on MOPS_PLUGIN_PATH and named in YAML; the host is not rebuilt. See
+// docs/authoring-plugins.md.
 #include <cmath>
 #include <numbers>
 
-#include <mops/simulator.hpp>  // Rollout and the ink strokes the camera saw
-#include <mops/task.hpp>       // Task, CostReport, MOPS_TASK_PLUGIN
+#include <mops/draw/geometry.hpp>  // the drawing domain's constants (kWrongCount, kInfeasible, kSizePenalty)
+#include <mops/draw/task.hpp>      // mops::draw::StrokeTask: a task over the strokes the camera saw
 
 namespace triangle {
 namespace {
@@ -24,7 +25,7 @@ double Angle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm() + 1e-12), -1.0, 1.0));
 }
 
-class Triangle final : public mops::Task {
+class Triangle final : public mops::draw::StrokeTask {
  public:
   explicit Triangle(const Options& options) : options_(options) {}
 
@@ -33,31 +34,31 @@ class Triangle final : public mops::Task {
   }
   double SuccessTarget() const override { return options_.target; }
   // Optional: where the normalised performance of reports reaches 0 (the wrong-count constant).
-  double MaxError() const override { return 123456789; }
+  double MaxError() const override { return mops::draw::kWrongCount; }
 
  protected:
-  void DoCost(const mops::Rollout& rollout, mops::CostReport* report) const override {
-    const auto& s = rollout.strokes;
+  // The strokes as the top camera saw them: start point and vector in pixels, in drawing order.
+  void ScoreStrokes(const std::vector<mops::draw::Stroke>& s, mops::CostReport* report) const override {
     if (s.size() != 3) {  // the drawing domain's early exits
-      report->total = 123456789;
+      report->total = mops::draw::kWrongCount;
       report->note = "expected 3 lines, got " + std::to_string(s.size());
       return;
     }
-    for (const mops::InkStroke& st : s) {
-      if (!st.pixel_start.allFinite() || !st.pixel_vector.allFinite()) {
-        report->total = 1e10;
+    for (const mops::draw::Stroke& st : s) {
+      if (!st.start.allFinite() || !st.vector.allFinite()) {
+        report->total = mops::draw::kInfeasible;
         report->note = "a line is infeasible or outside the board";
         return;
       }
     }
     double connectivity = 0, lengths[3], mean = 0, angles = 0;
     for (int i = 0; i < 3; ++i) {
-      const mops::InkStroke& a = s[i];
-      const mops::InkStroke& b = s[(i + 1) % 3];
-      connectivity += (a.pixel_start + a.pixel_vector - b.pixel_start).squaredNorm();
-      lengths[i] = a.pixel_vector.norm();
+      const mops::draw::Stroke& a = s[i];
+      const mops::draw::Stroke& b = s[(i + 1) % 3];
+      connectivity += (a.start + a.vector - b.start).squaredNorm();
+      lengths[i] = a.vector.norm();
       mean += lengths[i] / 3;
-      const double interior = Angle(-s[(i + 2) % 3].pixel_vector, a.pixel_vector);
+      const double interior = Angle(-s[(i + 2) % 3].vector, a.vector);
       angles += std::pow(interior - std::numbers::pi / 3, 2);
     }
     double variance = 0;
@@ -69,7 +70,7 @@ class Triangle final : public mops::Task {
     add("connectivity", 100 * connectivity);
     add("side_length", 500 * variance / (mean * mean + 1e-12));
     add("interior_angle", 100 * angles);
-    add("size", mean < options_.min_side_px ? 700 : 0);
+    add("size", mean < options_.min_side_px ? mops::draw::kSizePenalty : 0);
   }
 
  private:
