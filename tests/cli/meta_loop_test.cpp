@@ -1,5 +1,8 @@
 // The meta loop end to end through `mops run`, on small budgets: feedback after a broken reply,
 // the run directory's record, and CaP's single evaluation.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -41,18 +44,21 @@ std::string Experiment(const std::string& method, const std::string& replies, in
 
 class MetaLoop : public ::testing::Test {
  protected:
+  // The shipped optimizer, solver and simulator presets, for experiments that pick them.
+  void CopyPresets() {
+    for (const char* group : {"optimizer", "solver", "simulator"}) {
+      fs::create_directories(dir_.path() / "configs" / group);
+      for (const auto& e : fs::directory_iterator(fs::path(MOPS_SOURCE_DIR) / "configs" / group)) {
+        fs::copy_file(e.path(), dir_.path() / "configs" / group / e.path().filename(),
+                      fs::copy_options::overwrite_existing);
+      }
+    }
+  }
   TempDir dir_;
 };
 
 TEST_F(MetaLoop, ABrokenReplyIsFedBackAndTheRunIsRecorded) {
-  fs::create_directories(dir_.path() / "configs/optimizer");
-  fs::create_directories(dir_.path() / "configs/solver");
-  fs::create_directories(dir_.path() / "configs/simulator");
-  for (const char* group : {"optimizer", "solver", "simulator"}) {
-    for (const auto& e : fs::directory_iterator(fs::path(MOPS_SOURCE_DIR) / "configs" / group)) {
-      fs::copy_file(e.path(), dir_.path() / "configs" / group / e.path().filename(), fs::copy_options::overwrite_existing);
-    }
-  }
+  CopyPresets();
   dir_.Write("t/replies.yaml", "replies:\n  - |\n    ```python\n    def gen_plan(state, x):\n        return [Action(\"draw_line\", [x]]\n    ```\n  - |\n" + kStar);
   const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 40));
   const fs::path out = dir_.path() / "run";
@@ -87,12 +93,7 @@ TEST_F(MetaLoop, ABrokenReplyIsFedBackAndTheRunIsRecorded) {
 }
 
 TEST_F(MetaLoop, SameSeedSameResultWhateverTheWorkers) {
-  for (const char* group : {"optimizer", "solver", "simulator"}) {
-    fs::create_directories(dir_.path() / "configs" / group);
-    for (const auto& e : fs::directory_iterator(fs::path(MOPS_SOURCE_DIR) / "configs" / group)) {
-      fs::copy_file(e.path(), dir_.path() / "configs" / group / e.path().filename(), fs::copy_options::overwrite_existing);
-    }
-  }
+  CopyPresets();
   dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
   const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 30));
   const auto a = RunCli({"--quiet", "run", config.string(), "run.workers=1", "--out", (dir_.path() / "a").string()});
@@ -103,6 +104,47 @@ TEST_F(MetaLoop, SameSeedSameResultWhateverTheWorkers) {
   const auto rb = nlohmann::json::parse(ReadFile(dir_.path() / "b/result.json"));
   EXPECT_EQ(ra["best_cost"], rb["best_cost"]);
   EXPECT_EQ(ra["best_params"], rb["best_params"]);
+}
+
+// The run's stop condition: a time limit, and Ctrl-C, end the run between evaluations with its
+// record written (what was evaluated, the best so far); a signal makes the run "failed".
+TEST_F(MetaLoop, ATimeLimitOrASignalStopsTheRunWithItsRecord) {
+  CopyPresets();
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 100000));
+  const auto limited = RunCli({"--quiet", "run", config.string(), "run.time_limit_s=1", "method.options.max_feedbacks=0",
+                               "--out", (dir_.path() / "limited").string()});
+  ASSERT_EQ(limited.exit_code, 0) << limited.err;
+  const auto result = nlohmann::json::parse(ReadFile(dir_.path() / "limited/result.json"));
+  EXPECT_LT(result["evaluations"].get<int>(), 100000);
+  EXPECT_GT(result["evaluations"].get<int>(), 0);
+  EXPECT_EQ(result["per_attempt"][0]["stop_reasons"].back(), "stopped");
+
+  const fs::path out = dir_.path() / "interrupted";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+    execl(MOPS_CLI, MOPS_CLI, "--quiet", "run", config.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for a few evaluations, then Ctrl-C.
+  for (int i = 0; i < 600; ++i) {
+    std::ifstream csv(out / "evaluations.csv");
+    int rows = 0;
+    for (std::string line; std::getline(csv, line);) ++rows;
+    if (rows > 3) break;
+    usleep(50000);
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const auto run = nlohmann::json::parse(ReadFile(out / "run.json"));
+  EXPECT_EQ(run["status"], "failed");
+  EXPECT_NE(run["message"].get<std::string>().find("stopped by a signal"), std::string::npos);
+  const auto stopped = nlohmann::json::parse(ReadFile(out / "result.json"));
+  EXPECT_LT(stopped["evaluations"].get<int>(), 100000);
 }
 
 }  // namespace
