@@ -106,6 +106,27 @@ TEST_F(MetaLoop, SameSeedSameResultWhateverTheWorkers) {
   EXPECT_EQ(ra["best_params"], rb["best_params"]);
 }
 
+// A run whose LLM never answered did not run the method: it ends "failed", with a non-zero exit,
+// and its record says why.
+TEST_F(MetaLoop, ARunWhoseLlmNeverAnsweredFails) {
+  CopyPresets();
+  const fs::path config = dir_.Write(
+      "configs/experiments/e.yaml",
+      "seed: 3\ndefaults: {method: mops, optimizer: cmaes, solver: aula, simulator: kinematic}\n"
+      "llm: {plugin: openai, options: {base_url: 'http://127.0.0.1:9', max_retries: 0, connect_timeout_s: 2}}\n"
+      "environment: {plugin: draw}\ntask: {plugin: star}\n");
+  fs::create_directories(dir_.path() / "configs/method");
+  fs::copy_file(fs::path(MOPS_SOURCE_DIR) / "configs/method/mops.yaml", dir_.path() / "configs/method/mops.yaml");
+  const auto r = RunCli({"--quiet", "run", config.string(), "--out", (dir_.path() / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("the LLM never answered"), std::string::npos) << r.err;
+  const auto run = nlohmann::json::parse(ReadFile(dir_.path() / "out/run.json"));
+  EXPECT_EQ(run["status"], "failed");
+  const auto result = nlohmann::json::parse(ReadFile(dir_.path() / "out/result.json"));
+  EXPECT_EQ(result["per_attempt"][0]["status"], "llm_error");
+  EXPECT_EQ(result["evaluations"], 0);
+}
+
 // The run's stop condition: a time limit, and Ctrl-C, end the run between evaluations with its
 // record written (what was evaluated, the best so far); a signal makes the run "failed".
 TEST_F(MetaLoop, ATimeLimitOrASignalStopsTheRunWithItsRecord) {
