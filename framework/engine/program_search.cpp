@@ -55,6 +55,15 @@ std::vector<PluginKind> ProgramSearchNeeds(ParameterSource source) {
   return kinds;
 }
 
+ProgramSearchMethod::ProgramSearchMethod(const ProgramSearchOptions& options, std::string style, ParameterSource source)
+    : options_(options), style_(std::move(style)), source_(source) {}
+
+std::vector<PluginKind> ProgramSearchMethod::Needs() const { return ProgramSearchNeeds(source_); }
+
+void ProgramSearchMethod::DoRun(MethodContext& context, MethodResult* result) {
+  *result = RunProgramSearch(context, options_.Settings(style_, source_));
+}
+
 FeedbackInfo BuildFeedback(const AttemptSummary& attempt, double target, const Environment& environment,
                            const fs::path& picture) {
   FeedbackInfo info;

@@ -6,18 +6,9 @@
 namespace mops::methods {
 namespace {
 
-class Mops final : public Method {
+class Mops final : public ProgramSearchMethod {
  public:
-  explicit Mops(const ProgramSearchOptions& o) : o_(o) {}
-  std::vector<PluginKind> Needs() const override { return ProgramSearchNeeds(ParameterSource::kInitialGuess); }
-
- protected:
-  void DoRun(MethodContext& context, MethodResult* result) override {
-    *result = RunProgramSearch(context, o_.Settings("mops", ParameterSource::kInitialGuess));
-  }
-
- private:
-  ProgramSearchOptions o_;
+  explicit Mops(const ProgramSearchOptions& o) : ProgramSearchMethod(o, "mops", ParameterSource::kInitialGuess) {}
 };
 
 }  // namespace

@@ -6,18 +6,9 @@
 namespace mops::methods {
 namespace {
 
-class Proc3s final : public Method {
+class Proc3s final : public ProgramSearchMethod {
  public:
-  explicit Proc3s(const ProgramSearchOptions& o) : o_(o) {}
-  std::vector<PluginKind> Needs() const override { return ProgramSearchNeeds(ParameterSource::kDomain); }
-
- protected:
-  void DoRun(MethodContext& context, MethodResult* result) override {
-    *result = RunProgramSearch(context, o_.Settings("proc3s", ParameterSource::kDomain));
-  }
-
- private:
-  ProgramSearchOptions o_;
+  explicit Proc3s(const ProgramSearchOptions& o) : ProgramSearchMethod(o, "proc3s", ParameterSource::kDomain) {}
 };
 
 }  // namespace

@@ -68,12 +68,18 @@ TEST(Evaluation, FailuresGetThePenaltyAndKeepTheirError) {
   EXPECT_GT(nans, 10);
 }
 
+// A 4-D problem from x0 = 1 with `budget` evaluations.
+OptimizerProblem FourD(std::int64_t budget) {
+  OptimizerProblem problem;
+  problem.x0.assign(4, 1.0);
+  problem.budget = budget;
+  return problem;
+}
+
 TEST(Evaluation, TheBestEvaluationIsKeptAsTheOptimiserSawIt) {
   PluginPtr<Optimizer> opt = BuiltinRegistry().Create<Optimizer>("cmaes", nullptr, OptionsContext{});
   ParallelEvaluator evaluator(2);
-  OptimizerProblem problem;
-  problem.x0.assign(4, 1.0);
-  problem.budget = 200;
+  const OptimizerProblem problem = FourD(200);
   const EvaluationFunction f = [](const std::vector<double>& x, std::int64_t index) {
     Evaluation e;
     e.value = EvaluateTestFunction("sphere", x.data(), static_cast<int>(x.size()));
@@ -90,9 +96,7 @@ TEST(Evaluation, TheBestEvaluationIsKeptAsTheOptimiserSawIt) {
 TEST(Evaluation, AStopConditionEndsMinimizeBetweenBatches) {
   PluginPtr<Optimizer> opt = BuiltinRegistry().Create<Optimizer>("cmaes", nullptr, OptionsContext{});
   ParallelEvaluator evaluator(1);
-  OptimizerProblem problem;
-  problem.x0.assign(4, 1.0);
-  problem.budget = 100000;
+  const OptimizerProblem problem = FourD(100000);
   const StopCondition stop = StopCondition::Cancellable();
   std::int64_t seen = 0;
   const MinimizeResult r = Minimize(

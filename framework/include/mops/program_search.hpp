@@ -52,6 +52,22 @@ struct ProgramSearchOptions {
 /// The Needs() of a method that runs RunProgramSearch (kNone: no optimiser).
 std::vector<PluginKind> ProgramSearchNeeds(ParameterSource source);
 
+/// A method that is RunProgramSearch with ProgramSearchOptions, prompts of one style and
+/// parameters from one source (mops and proc3s are this with their style and source).
+class ProgramSearchMethod : public Method {
+ public:
+  ProgramSearchMethod(const ProgramSearchOptions& options, std::string style, ParameterSource source);
+  std::vector<PluginKind> Needs() const override;
+
+ protected:
+  void DoRun(MethodContext& context, MethodResult* result) override;
+
+ private:
+  ProgramSearchOptions options_;
+  std::string style_;
+  ParameterSource source_;
+};
+
 /// What one attempt left.
 struct AttemptSummary {
   int number = 0;
