@@ -17,6 +17,7 @@ add_library(mops_framework SHARED
   robot/scene.cpp
   robot/trajectory_problem.cpp
   program/program.cpp
+  program/protocol.cpp
   program/prompt.cpp
   program/transcript.cpp
   engine/evaluation.cpp

@@ -70,7 +70,8 @@ mops_test_executable(mops_unit_tests
   unit/draw_cost_test.cpp
   unit/draw_skill_test.cpp
   unit/draw_pipeline_test.cpp
-  unit/program_search_test.cpp)
+  unit/program_search_test.cpp
+  unit/hostile_worker_test.cpp)
 
 target_link_libraries(mops_unit_tests PRIVATE mops::draw)
 

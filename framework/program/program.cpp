@@ -23,6 +23,7 @@
 #include <regex>
 
 #include "mops/error.hpp"
+#include "protocol.hpp"
 
 extern char** environ;
 
@@ -40,24 +41,6 @@ std::string SignalText(int sig) {
   if (sig == SIGSYS) text += ": a forbidden system call";
   if (sig == SIGSEGV) text += ": a memory fault";
   return text;
-}
-
-ProgramErrorKind KindFromText(const std::string& kind) {
-  static const std::pair<const char*, ProgramErrorKind> kinds[] = {
-      {"syntax", ProgramErrorKind::kSyntax},
-      {"exception", ProgramErrorKind::kException},
-      {"missing_function", ProgramErrorKind::kMissingFunction},
-      {"bad_return", ProgramErrorKind::kBadReturn},
-      {"bad_arity", ProgramErrorKind::kBadArity},
-      {"unknown_action", ProgramErrorKind::kUnknownAction},
-      {"cpu_limit", ProgramErrorKind::kCpuLimit},
-      {"memory_limit", ProgramErrorKind::kMemoryLimit},
-      {"protocol", ProgramErrorKind::kProtocol},
-  };
-  for (const auto& [text, k] : kinds) {
-    if (kind == text) return k;
-  }
-  return ProgramErrorKind::kProtocol;
 }
 
 // One worker process. Used by one thread at a time (the pool hands it out).
@@ -139,9 +122,21 @@ class Worker {
   ProgramError Call(const std::string& request, const std::string& what, json* reply,
                     const StopCondition& stop = {}) {
     if (!alive()) return {ProgramErrorKind::kCrashed, "the program's worker is not running", 0};
+    raw_.clear();
     const bool stopped_first = stop.SecondsLeft() < limits_.wall_seconds;
     const auto deadline =
         Clock::now() + std::chrono::duration<double>(std::min(limits_.wall_seconds, stop.SecondsLeft()));
+    // One reply per request: bytes waiting before the request are a reply nobody asked for (a
+    // program that wrote to the socket itself), and the worker cannot be trusted any more.
+    {
+      char probe;
+      const ssize_t pending = recv(sock_, &probe, 1, MSG_DONTWAIT | MSG_PEEK);
+      if (pending > 0) {
+        Stop();
+        return {ProgramErrorKind::kProtocol,
+                what + ": the worker sent a reply nobody asked for (the program wrote to the host's socket)", 0};
+      }
+    }
     std::string frame(4, '\0');
     const std::uint32_t n = static_cast<std::uint32_t>(request.size());
     std::memcpy(frame.data(), &n, 4);
@@ -155,9 +150,7 @@ class Worker {
       }
       sent += static_cast<std::size_t>(k);
     }
-    std::string header, body;
-    std::uint32_t length = 0;
-    bool have_length = false;
+    protocol::FrameReader reader(static_cast<std::size_t>(std::max<std::int64_t>(16, limits_.max_reply_bytes)));
     char buffer[65536];
     while (true) {
       const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
@@ -179,47 +172,30 @@ class Worker {
       const ssize_t k = recv(sock_, buffer, sizeof buffer, 0);
       if (k < 0 && errno == EINTR) continue;
       if (k <= 0) return Died(what);
-      std::size_t used = 0;
-      while (used < static_cast<std::size_t>(k)) {
-        if (!have_length) {
-          const std::size_t take = std::min<std::size_t>(4 - header.size(), static_cast<std::size_t>(k) - used);
-          header.append(buffer + used, take);
-          used += take;
-          if (header.size() == 4) {
-            std::memcpy(&length, header.data(), 4);
-            have_length = true;
-            body.reserve(length);
-          }
-        } else {
-          const std::size_t take = std::min<std::size_t>(length - body.size(), static_cast<std::size_t>(k) - used);
-          body.append(buffer + used, take);
-          used += take;
-        }
+      const protocol::FrameReader::State state = reader.Feed(buffer, static_cast<std::size_t>(k));
+      if (state == protocol::FrameReader::State::kTooLarge) {
+        Stop();
+        return {ProgramErrorKind::kProtocol,
+                what + ": the worker's reply of " + std::to_string(reader.length()) + " bytes exceeds the limit of " +
+                    std::to_string(limits_.max_reply_bytes) + " (ProgramLimits::max_reply_bytes)",
+                0};
       }
-      if (have_length && body.size() == length) break;
+      if (state == protocol::FrameReader::State::kExtraBytes) {
+        Stop();
+        return {ProgramErrorKind::kProtocol,
+                what + ": the worker sent more than one reply (the program wrote to the host's socket)", 0};
+      }
+      if (state == protocol::FrameReader::State::kComplete) break;
     }
+    std::string body = reader.TakeBody();
     if (!body.empty() && body[0] == 'A') {  // a binary plan reply
       *reply = json::object({{"ok", true}});
       raw_ = std::move(body);
       return {};
     }
-    try {
-      *reply = json::parse(body);
-    } catch (const std::exception& e) {
-      Stop();
-      return {ProgramErrorKind::kProtocol, what + ": the worker's reply is not valid JSON (" + e.what() + ")", 0};
-    }
-    if (!reply->is_object() || !reply->contains("ok") || !(*reply)["ok"].is_boolean()) {
-      return {ProgramErrorKind::kProtocol, what + ": the worker's reply has no status", 0};
-    }
-    if (!(*reply)["ok"].get<bool>()) {
-      ProgramError e;
-      e.kind = KindFromText(reply->value("kind", "protocol"));
-      e.message = reply->value("message", what + " failed");
-      e.line = reply->value("line", 0);
-      return e;
-    }
-    return {};
+    ProgramError e = protocol::ParseReply(body, what, limits_, reply);
+    if (e.kind == ProgramErrorKind::kProtocol) Stop();
+    return e;
   }
 
  private:
@@ -269,98 +245,6 @@ json StateJson(const ProgramState& state) {
                       {"color", f.color}});
   }
   return {{"class", state.class_name}, {"frames", frames}};
-}
-
-json Unflatten(const json& tree, const std::vector<double>& x, std::size_t& i) {
-  const std::string t = tree.at("t");
-  auto next = [&]() { return i < x.size() ? x[i++] : std::nan(""); };
-  if (t == "num") return next();
-  if (t == "fixed") return tree.at("v");
-  if (t == "array") {
-    std::size_t count = 1;
-    for (const auto& d : tree.at("shape")) count *= d.get<std::size_t>();
-    json flat = json::array();
-    for (std::size_t k = 0; k < count; ++k) flat.push_back(next());
-    return {{"shape", tree.at("shape")}, {"values", flat}};
-  }
-  if (t == "list" || t == "tuple") {
-    json out = json::array();
-    for (const auto& item : tree.at("items")) out.push_back(Unflatten(item, x, i));
-    return out;
-  }
-  json out = json::object();
-  const auto& keys = tree.at("keys");
-  const auto& items = tree.at("items");
-  for (std::size_t k = 0; k < keys.size(); ++k) out[keys[k].get<std::string>()] = Unflatten(items[k], x, i);
-  return out;
-}
-
-// Reads the binary plan reply written by the prelude's _encode_plan.
-class Reader {
- public:
-  explicit Reader(const std::string& data) : data_(data) {}
-  template <class T>
-  bool Get(T* out) {
-    if (pos_ + sizeof(T) > data_.size()) return false;
-    std::memcpy(out, data_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return true;
-  }
-  bool Bytes(std::size_t n, std::string* out) {
-    if (pos_ + n > data_.size()) return false;
-    out->assign(data_, pos_, n);
-    pos_ += n;
-    return true;
-  }
-  bool AtEnd() const { return pos_ == data_.size(); }
-
- private:
-  const std::string& data_;
-  std::size_t pos_ = 0;
-};
-
-bool DecodePlan(const std::string& raw, PlanResult* result) {
-  Reader r(raw);
-  char tag = 0;
-  std::uint32_t count = 0;
-  if (!r.Get(&tag) || tag != 'A' || !r.Get(&count) || count > 1000000) return false;
-  result->actions.reserve(count);
-  for (std::uint32_t a = 0; a < count; ++a) {
-    std::uint16_t name_length = 0, params = 0;
-    Action action;
-    char kind = 0;
-    if (!r.Get(&name_length) || !r.Get(&params) || !r.Bytes(name_length, &action.name) || !r.Get(&kind)) return false;
-    action.params.reserve(params);
-    for (std::uint16_t p = 0; p < params; ++p) {
-      char t = 'f';
-      if (kind == 'M' && !r.Get(&t)) return false;
-      if (kind != 'F' && kind != 'M') return false;
-      if (t == 'f') {
-        double v = 0;
-        if (!r.Get(&v)) return false;
-        action.params.emplace_back(v);
-      } else if (t == 'n') {
-        action.params.emplace_back(std::monostate{});
-      } else if (t == 'b') {
-        std::uint8_t b = 0;
-        if (!r.Get(&b)) return false;
-        action.params.emplace_back(b != 0);
-      } else if (t == 's') {
-        std::uint32_t n = 0;
-        std::string text;
-        if (!r.Get(&n) || !r.Bytes(n, &text)) return false;
-        action.params.emplace_back(std::move(text));
-      } else {
-        return false;
-      }
-    }
-    result->actions.push_back(std::move(action));
-  }
-  std::uint32_t output_length = 0;
-  std::uint8_t truncated = 0;
-  if (!r.Get(&output_length) || !r.Get(&truncated) || !r.Bytes(output_length, &result->output)) return false;
-  result->output_truncated = truncated != 0;
-  return r.AtEnd();
 }
 
 }  // namespace
@@ -489,24 +373,14 @@ struct Program::Impl {
     const std::size_t i = Acquire();
     p.error = Prepare(i);
     if (!p.error) p.error = workers[i]->Call(R"({"op":")" + op + R"("})", what, &reply, stop);
+    if (!p.error) p.error = protocol::ReadParameters(reply, op == "domain", spec.limits, what, &p);
     if (!p.error) {
-      try {
-        p.names = reply.at("names").get<std::vector<std::string>>();
-        if (op == "domain") {
-          p.lower = reply.at("lower").get<std::vector<double>>();
-          p.upper = reply.at("upper").get<std::vector<double>>();
-          for (std::size_t k = 0; k < p.lower.size(); ++k) p.x0.push_back(0.5 * (p.lower[k] + p.upper[k]));
-        } else {
-          p.x0 = reply.at("x0").get<std::vector<double>>();
-        }
-        p.tree_json = reply.at("tree").dump();
-        std::lock_guard<std::mutex> lock(mutex);
-        tree_json = p.tree_json;
-        tree = reply.at("tree");
-        workers[i]->template_version = ++tree_version;  // the worker that answered holds it already
-      } catch (const std::exception& e) {
-        p.error = {ProgramErrorKind::kProtocol, what + ": unreadable reply (" + e.what() + ")", 0};
-      }
+      std::lock_guard<std::mutex> lock(mutex);
+      tree_json = p.tree_json;
+      tree = reply.at("tree");
+      workers[i]->template_version = ++tree_version;  // the worker that answered holds it already
+    } else if (p.error.kind == ProgramErrorKind::kProtocol) {
+      workers[i]->Stop();  // a worker that sent nonsense is not used again
     }
     Release(i);
     return p;
@@ -538,7 +412,11 @@ Program::LoadResult Program::Load(const ProgramSpec& spec) {
     result.error = e;
     return result;
   }
-  impl->functions = reply.value("functions", std::vector<std::string>{});
+  if (reply.contains("functions") && reply["functions"].is_array()) {
+    for (const json& f : reply["functions"]) {
+      if (f.is_string() && impl->functions.size() < 1000) impl->functions.push_back(protocol::Capped(f.get<std::string>(), 200));
+    }
+  }
   first.template_version = 0;
   result.program.reset(new Program(std::move(impl)));
   return result;
@@ -570,9 +448,12 @@ PlanResult Program::Plan(const std::vector<double>& x, ParamPassing passing, con
   std::string raw;
   result.error = impl_->Call(request, "gen_plan", &reply, &raw, stop);
   if (result.error) return result;
-  if (!DecodePlan(raw, &result)) {
-    result.actions.clear();
-    result.error = {ProgramErrorKind::kProtocol, "gen_plan: the worker's plan reply is malformed", 0};
+  std::string why;
+  if (raw.empty()) {
+    result.error = {ProgramErrorKind::kProtocol, "gen_plan: the worker's reply is not a plan", 0};
+  } else if (!protocol::DecodePlan(raw, impl_->spec.limits, &result, &why)) {
+    result.error = {why.find("at most") != std::string::npos ? ProgramErrorKind::kBadReturn : ProgramErrorKind::kProtocol,
+                    "gen_plan: " + why, 0};
   }
   return result;
 }
@@ -583,33 +464,7 @@ std::string Program::ParamsToJson(const std::vector<double>& x) const {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     tree = impl_->tree;
   }
-  if (tree.is_null()) return "null";
-  if (tree.value("t", "") == "domain") {
-    json out = json::object();
-    std::size_t i = 0;
-    for (const json& e : tree.at("entries")) {
-      const std::string key = e.at("key");
-      if (e.at("kind") == "discrete") {
-        const auto& values = e.at("values");
-        const double v = i < x.size() ? x[i++] : 0;
-        const long index = std::clamp(static_cast<long>(std::floor(v)), 0L, static_cast<long>(values.size()) - 1);
-        out[key] = values[static_cast<std::size_t>(index)];
-      } else {
-        std::size_t count = 1;
-        for (const auto& d : e.at("shape")) count *= d.get<std::size_t>();
-        if (e.at("shape").empty()) {
-          out[key] = i < x.size() ? x[i++] : 0;
-        } else {
-          json values = json::array();
-          for (std::size_t k = 0; k < count && i < x.size(); ++k) values.push_back(x[i++]);
-          out[key] = {{"shape", e.at("shape")}, {"values", values}};
-        }
-      }
-    }
-    return out.dump();
-  }
-  std::size_t i = 0;
-  return Unflatten(tree, x, i).dump();
+  return protocol::ParamsToJson(tree, x);
 }
 
 }  // namespace mops

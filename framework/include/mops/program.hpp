@@ -26,7 +26,13 @@ struct ProgramLimits {
   double cpu_seconds = 2.0;    ///< per call (top level, gen_initial_guess, gen_plan, …)
   double wall_seconds = 10.0;  ///< per call, the backstop: the worker is killed
   std::int64_t memory_mb = 1024;
-  std::int64_t output_bytes = 65536;  ///< print() output kept per call
+  std::int64_t output_bytes = 65536;  ///< print() output kept per call (enforced by the host too)
+  // What the host accepts from a worker (a program can write to the worker's socket itself):
+  std::int64_t max_reply_bytes = 16 << 20;  ///< one reply frame
+  int max_depth = 64;                       ///< nesting of a reply's JSON and of the parameter tree
+  std::int64_t max_parameters = 1000;       ///< dimensions of gen_initial_guess / gen_domain
+  std::int64_t max_actions = 10000;         ///< actions of one plan
+  std::int64_t max_message_bytes = 4096;    ///< an error message (e.g. a syntax error's line)
 };
 
 /// A body as programs see it (the reference's Frame fields).
