@@ -293,13 +293,13 @@ int main(int argc, char** argv) {
   std::string file;
   std::vector<std::string> overrides;
   CLI::App* validate = app.add_subcommand("validate", "Compose and validate an experiment or a whole sweep");
-  validate->add_option("config", file, "Experiment or sweep YAML file")->required()->check(CLI::ExistingFile);
+  validate->add_option("config", file, "Experiment or sweep YAML file")->required();
   validate->add_option("overrides", overrides, "key.path=value overrides");
   validate->callback(guarded([&] { return Validate(flags, file, overrides); }));
 
   std::string out;
   CLI::App* run = app.add_subcommand("run", "Run an experiment; prints its run directory");
-  run->add_option("config", file, "Experiment YAML file")->required()->check(CLI::ExistingFile);
+  run->add_option("config", file, "Experiment YAML file")->required();
   run->add_option("overrides", overrides, "key.path=value overrides");
   run->add_option("--out", out, "Run directory (default: runs/<name>/<time>_seed<seed>)");
   int sweep_index = -1;

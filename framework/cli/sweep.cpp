@@ -100,7 +100,7 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
       previous = json::array();
     }
   }
-  WriteFileAtomic(p.out / "sweep.json", manifest.dump(2) + "\n");
+  WriteFileAtomic(p.out / "sweep.json", manifest.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   int changed = 0;
   for (std::size_t i = 0; i < p.sweep.runs.size(); ++i) {
     const fs::path dir = p.out / RunDir(i);
@@ -403,7 +403,7 @@ int SubmitSlurm(const GlobalFlags& flags, const SweepArgs& a, const PreparedSwee
                                  {"report_job", report_id},
                                  {"array", array},
                                  {"submitted", IsoTimeUtc(std::chrono::system_clock::now())}});
-  WriteFileAtomic(slurm / "jobs.json", jobs.dump(2) + "\n");
+  WriteFileAtomic(slurm / "jobs.json", jobs.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   LogInfo("submitted " + std::to_string(p.pending.size()) + " runs as job array " + array_id + " (" + array +
           "), report job " + report_id + " (afterany)");
   if (!a.wait) {
@@ -443,7 +443,7 @@ void AddSweepCommands(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   static SweepArgs args;
   CLI::App* sweep =
       app.add_subcommand("sweep", "Run every run of a sweep on local processes or Slurm (resumable)");
-  sweep->add_option("config", args.file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  sweep->add_option("config", args.file, "Sweep YAML file")->required();
   sweep->add_option("overrides", args.overrides, "key.path=value overrides for every run");
   sweep->add_option("--out", args.out,
                     "Sweep directory (default: sweeps/<name>); shared by every node for Slurm");

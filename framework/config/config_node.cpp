@@ -128,8 +128,19 @@ SourceLocation At(const std::string& source, const YAML::Mark& mark) {
   return SourceLocation{source, mark.line + 1, mark.column + 1};
 }
 
-ConfigNode Convert(const YAML::Node& node, const std::string& source) {
+// What a document may expand to: YAML aliases let a few lines stand for billions of nodes ("billion
+// laughs"), and nesting costs stack. Configs and transcripts are far below both.
+constexpr std::size_t kMaxNodes = 200000;
+constexpr int kMaxDepth = 200;
+
+ConfigNode Convert(const YAML::Node& node, const std::string& source, std::size_t* budget, int depth) {
   const SourceLocation where = At(source, node.Mark());
+  if (*budget == 0) {
+    throw ConfigError(where, "the document expands to more than " + std::to_string(kMaxNodes) +
+                                 " values (nested YAML aliases?); refused");
+  }
+  --*budget;
+  if (depth > kMaxDepth) throw ConfigError(where, "the document is nested deeper than " + std::to_string(kMaxDepth) + " levels");
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -139,7 +150,7 @@ ConfigNode Convert(const YAML::Node& node, const std::string& source) {
       return ConfigNode::Scalar(node.Scalar(), where, node.Tag() == "!");
     case YAML::NodeType::Sequence: {
       ConfigNode seq = ConfigNode::Sequence(where);
-      for (const YAML::Node& item : node) seq.Append(Convert(item, source));
+      for (const YAML::Node& item : node) seq.Append(Convert(item, source, budget, depth + 1));
       return seq;
     }
     case YAML::NodeType::Map: {
@@ -154,7 +165,7 @@ ConfigNode Convert(const YAML::Node& node, const std::string& source) {
           throw ConfigError(key_where, "duplicate key '" + key + "' (first given at " +
                                            prior->key_location.ToString() + ")");
         }
-        map.Set(key, Convert(kv.second, source), key_where);
+        map.Set(key, Convert(kv.second, source, budget, depth + 1), key_where);
       }
       return map;
     }
@@ -230,13 +241,27 @@ void EmitReadable(YAML::Emitter& out, const ConfigNode& node) {
 ConfigNode ParseYaml(std::string_view text, const std::string& source) {
   try {
     const YAML::Node root = YAML::Load(std::string(text));
-    return Convert(root, source);
+    std::size_t budget = kMaxNodes;
+    return Convert(root, source, &budget, 0);
   } catch (const YAML::Exception& e) {
     throw ConfigError(At(source, e.mark), "YAML syntax error: " + e.msg);
   }
 }
 
 ConfigNode LoadYamlFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(SourceLocation{path.string(), 0, 0}, "is a directory, not a YAML file");
+  }
+  if (!std::filesystem::exists(path, ec)) {
+    throw ConfigError(SourceLocation{path.string(), 0, 0}, "no such file");
+  }
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes) {
+    throw ConfigError(SourceLocation{path.string(), 0, 0},
+                      "is " + std::to_string(size) + " bytes; a YAML file may have at most " + std::to_string(kMaxBytes));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ConfigError(SourceLocation{path.string(), 0, 0},

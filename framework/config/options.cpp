@@ -78,6 +78,10 @@ bool ReadNumberNode(const ConfigNode& node, const OptionSpec& spec, const Option
     Fail(out, node, ctx, spec, "expected a number, got " + Shown(node) + (node.quoted() ? " (quoted)" : ""));
     return false;
   }
+  if (!std::isfinite(*value)) {  // no option means anything by an infinite or NaN value
+    Fail(out, node, ctx, spec, "expected a finite number, got " + Shown(node));
+    return false;
+  }
   return true;
 }
 

@@ -304,7 +304,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
     per_attempt.push_back(o);
   }
-  result.per_attempt_json = per_attempt.dump();
+  result.per_attempt_json = per_attempt.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   record.WriteResult(result);
   if (answered == 0) {
     outcome.status = "failed";

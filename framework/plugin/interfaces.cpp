@@ -35,6 +35,36 @@ std::string_view ToString(LlmStatus status) {
   return "unknown";
 }
 
+std::string ToValidUtf8(std::string_view text, bool* replaced) {
+  std::string out;
+  out.reserve(text.size());
+  *replaced = false;
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = s[i];
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (s[i + k] & 0xC0) == 0x80;
+    if (ok && len > 1) {  // no overlong forms, surrogates or code points above U+10FFFF
+      std::uint32_t cp = c & (0x7F >> len);
+      for (std::size_t k = 1; k < len; ++k) cp = (cp << 6) | (s[i + k] & 0x3F);
+      ok = !(len == 2 && cp < 0x80) && !(len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) &&
+           !(len == 4 && (cp < 0x10000 || cp > 0x10FFFF));
+    }
+    if (ok) {
+      out.append(text.substr(i, len));
+      i += len;
+    } else {
+      out += "\xEF\xBF\xBD";
+      *replaced = true;
+      ++i;
+    }
+  }
+  return out;
+}
+
 LlmReply LlmBackend::Complete(const Conversation& conversation, const StopCondition& stop) {
   if (conversation.empty()) throw UsageError("LlmBackend::Complete: the conversation is empty");
   for (const ChatMessage& m : conversation) {
@@ -55,6 +85,12 @@ LlmReply LlmBackend::Complete(const Conversation& conversation, const StopCondit
   if (reply.status == LlmStatus::kNotSet && reply.error.empty()) {
     reply.error = "the backend returned without setting a status";
   }
+  // Whatever a backend got from its server, what the host keeps is valid UTF-8.
+  bool replaced = false;
+  reply.text = ToValidUtf8(reply.text, &replaced);
+  reply.invalid_utf8_replaced |= replaced;
+  reply.error = ToValidUtf8(reply.error, &replaced);
+  reply.model = ToValidUtf8(reply.model, &replaced);
   if (reply.status == LlmStatus::kOk && reply.text.empty()) {
     reply.status = LlmStatus::kEmptyReply;
     reply.error = "the reply has no content";

@@ -399,7 +399,7 @@ Program::LoadResult Program::Load(const ProgramSpec& spec) {
                        {"output_bytes", spec.limits.output_bytes}};
   impl->load_request =
       json{{"op", "load"}, {"code", spec.code}, {"skills", spec.skills}, {"state", StateJson(spec.state)}, {"limits", limits}}
-          .dump();
+          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   impl->workers.push_back(std::make_unique<Worker>(spec.limits));
   impl->busy.push_back(false);
   Worker& first = *impl->workers.front();

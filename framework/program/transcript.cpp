@@ -58,7 +58,8 @@ int TranscriptWriter::Append(const Conversation& messages, const LlmReply& reply
                {"usage", {{"prompt_tokens", reply.usage.prompt_tokens}, {"completion_tokens", reply.usage.completion_tokens}}},
                {"latency_s", reply.latency_s}};
   if (!reply.error.empty()) line["error"] = reply.error;
-  const std::string text = line.dump() + "\n";
+  if (reply.invalid_utf8_replaced) line["invalid_utf8_replaced"] = true;
+  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
     throw Error("cannot append to the transcript " + path_.string());
   }

@@ -201,7 +201,7 @@ RunRecord::RunRecord(fs::path directory, const Experiment& experiment, std::stri
   j["host_fingerprint"] = std::string(HostFingerprint());
   j["machine"] = {{"host", machine.host}, {"cpu", machine.cpu}, {"cores", machine.cores}, {"os", machine.os}};
   j["start_time"] = IsoTimeUtc(start_wall_);
-  base_json_ = j.dump();
+  base_json_ = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   Write("running", "", "", false);
   csv_ = std::fopen((directory_ / "evaluations.csv").c_str(), "w");
   if (csv_ == nullptr) throw Error("cannot write " + (directory_ / "evaluations.csv").string() + ": " + std::strerror(errno));
@@ -278,9 +278,9 @@ void RunRecord::WriteResult(const RunResult& r) {
     const json extra = json::parse(r.extra_json);
     for (const auto& [key, value] : extra.items()) j[key] = value;
   }
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   WriteFileAtomic(directory_ / "result.json", text);
-  result_json_ = j.dump();
+  result_json_ = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 void RunRecord::Finish(std::string_view status, std::string_view message, std::string_view summary_json) {
@@ -297,7 +297,7 @@ void RunRecord::Write(std::string_view status, std::string_view message, std::st
     j["duration_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_steady_).count();
   }
   if (!summary_json.empty()) j["summary"] = nlohmann::json::parse(summary_json);
-  WriteFileAtomic(directory_ / "run.json", j.dump(2) + "\n");
+  WriteFileAtomic(directory_ / "run.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace mops

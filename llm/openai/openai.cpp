@@ -14,6 +14,7 @@
 
 #include "mops/llm_backend.hpp"
 #include "mops/log.hpp"
+#include "response.hpp"
 
 namespace mops::llm {
 namespace {
@@ -33,6 +34,7 @@ struct OpenAiOptions {
   double backoff_initial_s = 2.0;
   double backoff_max_s = 60.0;
   bool send_images = true;
+  std::int64_t max_reply_bytes = 4 << 20;
 
   static void Declare(OptionsDeclaration<OpenAiOptions>& d) {
     d.Add("base_url", &OpenAiOptions::base_url, "Server root; requests go to <base_url>/chat/completions.");
@@ -50,11 +52,26 @@ struct OpenAiOptions {
         .AtLeast(0);
     d.Add("backoff_max_s", &OpenAiOptions::backoff_max_s, "Longest wait between retries.").AtLeast(0);
     d.Add("send_images", &OpenAiOptions::send_images, "Send images of feedback messages (vision models).");
+    d.Add("max_reply_bytes", &OpenAiOptions::max_reply_bytes,
+          "Longest HTTP reply body accepted; a longer one ends the request with an error (nothing of it is kept).")
+        .InRange(1024, 1 << 30);
   }
 };
 
+// The reply body, up to a size: a larger body ends the transfer (CURLE_WRITE_ERROR).
+struct Body {
+  std::string text;
+  std::size_t max_bytes = 0;
+  bool too_large = false;
+};
+
 std::size_t OnBody(char* data, std::size_t size, std::size_t n, void* user) {
-  static_cast<std::string*>(user)->append(data, size * n);
+  auto* body = static_cast<Body*>(user);
+  if (body->text.size() + size * n > body->max_bytes) {
+    body->too_large = true;
+    return 0;
+  }
+  body->text.append(data, size * n);
   return size * n;
 }
 
@@ -93,7 +110,15 @@ class OpenAi final : public LlmBackend {
       std::string response;
       std::optional<double> retry_after;
       long code = 0;
-      const CURLcode rc = Post(url, key, body, std::min(options_.timeout_s, stop.SecondsLeft()), &response, &retry_after, &code);
+      bool body_too_large = false;
+      const CURLcode rc = Post(url, key, body, std::min(options_.timeout_s, stop.SecondsLeft()), &response, &retry_after,
+                               &code, &body_too_large);
+      if (body_too_large) {
+        reply->status = LlmStatus::kServerError;
+        reply->error = "the reply from " + url + " exceeds max_reply_bytes = " + std::to_string(options_.max_reply_bytes) +
+                       " bytes; nothing of it was kept";
+        return;
+      }
       const bool retries_left = attempt < options_.max_retries;
       if (rc == CURLE_OPERATION_TIMEDOUT) {
         reply->status = LlmStatus::kTimeout;
@@ -127,7 +152,7 @@ class OpenAi final : public LlmBackend {
         if (code == 401 || code == 403) reply->error += " (is $" + options_.api_key_env + " set to a valid key?)";
         return;
       }
-      Parse(response, key, reply);
+      ParseChatCompletion(response, key, options_.base_url, options_.model, reply);
       return;
     }
   }
@@ -156,11 +181,11 @@ class OpenAi final : public LlmBackend {
     json body = {{"model", options_.model}, {"messages", messages}, {"temperature", options_.temperature}};
     if (options_.seed) body["seed"] = *options_.seed;
     if (options_.max_tokens) body["max_tokens"] = *options_.max_tokens;
-    return body.dump();
+    return body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
 
   CURLcode Post(const std::string& url, const std::string& key, const std::string& body, double timeout_s,
-                std::string* response, std::optional<double>* retry_after, long* code) const {
+                std::string* response, std::optional<double>* retry_after, long* code, bool* too_large) const {
     CURL* curl = curl_easy_init();
     if (curl == nullptr) return CURLE_FAILED_INIT;
     curl_slist* headers = curl_slist_append(nullptr, "Content-Type: application/json");
@@ -174,41 +199,22 @@ class OpenAi final : public LlmBackend {
     curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body.c_str());
     curl_easy_setopt(curl, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
     curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, OnBody);
-    curl_easy_setopt(curl, CURLOPT_WRITEDATA, response);
+    Body reply_body;
+    reply_body.max_bytes = static_cast<std::size_t>(options_.max_reply_bytes);
+    curl_easy_setopt(curl, CURLOPT_WRITEDATA, &reply_body);
     curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, OnHeader);
     curl_easy_setopt(curl, CURLOPT_HEADERDATA, retry_after);
     curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(options_.connect_timeout_s * 1000));
     curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, std::max(1L, static_cast<long>(timeout_s * 1000)));
     curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // thread-safe timeouts
     const CURLcode rc = curl_easy_perform(curl);
+    *response = std::move(reply_body.text);
+    *too_large = reply_body.too_large;
     curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, code);
     curl_slist_free_all(headers);
     curl_easy_cleanup(curl);
     auth.assign(auth.size(), '\0');
     return rc;
-  }
-
-  static std::string Redact(std::string text, const std::string& key) {
-    if (key.size() >= 4) {
-      for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at)) {
-        text.replace(at, key.size(), "[redacted]");
-      }
-    }
-    return text;
-  }
-
-  static std::string ServerMessage(const std::string& response, const std::string& key) {
-    try {
-      const json j = json::parse(response);
-      if (j.contains("error")) {
-        const json& e = j["error"];
-        if (e.is_object() && e.contains("message") && e["message"].is_string()) return Redact(e["message"], key);
-        if (e.is_string()) return Redact(e.get<std::string>(), key);
-      }
-    } catch (...) {
-    }
-    std::string text = response.substr(0, 300);
-    return Redact(text.empty() ? std::string("(empty body)") : text, key);
   }
 
   // Waits before a retry: the server's Retry-After, never more than backoff_max_s; false (and no
@@ -228,39 +234,6 @@ class OpenAi final : public LlmBackend {
       std::this_thread::sleep_for(std::min<Clock::duration>(std::chrono::milliseconds(50), left));
     }
     return true;
-  }
-
-  void Parse(const std::string& response, const std::string& key, LlmReply* reply) const {
-    json j;
-    try {
-      j = json::parse(response);
-    } catch (const std::exception&) {
-      reply->status = LlmStatus::kServerError;
-      reply->error = "malformed JSON from " + options_.base_url + ": '" + Redact(response.substr(0, 200), key) + "'";
-      return;
-    }
-    try {
-      const json& message = j.at("choices").at(0).at("message");
-      reply->model = j.value("model", options_.model);
-      if (j.contains("usage") && j["usage"].is_object()) {
-        reply->usage.prompt_tokens = j["usage"].value("prompt_tokens", 0);
-        reply->usage.completion_tokens = j["usage"].value("completion_tokens", 0);
-      }
-      const json& content = message.at("content");
-      if (content.is_null() || (content.is_string() && content.get<std::string>().empty())) {
-        reply->status = LlmStatus::kEmptyReply;
-        reply->error = "the server answered without content" +
-                       (message.contains("refusal") && message["refusal"].is_string()
-                            ? " (refusal: " + message["refusal"].get<std::string>() + ")"
-                            : std::string());
-        return;
-      }
-      reply->text = content.get<std::string>();
-      reply->status = LlmStatus::kOk;
-    } catch (const std::exception& e) {
-      reply->status = LlmStatus::kServerError;
-      reply->error = std::string("the server's reply has no choices[0].message.content (") + e.what() + ")";
-    }
   }
 
   OpenAiOptions options_;

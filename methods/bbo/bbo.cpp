@@ -70,7 +70,7 @@ class Bbo final : public Method {
     r.attempts = 1;
     r.evaluations = result.evaluations;
     r.wall_s = result.wall_seconds;
-    r.best_params_json = nlohmann::json(result.best.x).dump();
+    r.best_params_json = nlohmann::json(result.best.x).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     nlohmann::ordered_json extra;
     extra["function"] = function;
     extra["dimension"] = o_.dimension;
@@ -81,7 +81,7 @@ class Bbo final : public Method {
     extra["optimizer_overhead_us_per_eval"] =
         result.evaluations > 0 ? 1e6 * result.optimizer_seconds / static_cast<double>(result.evaluations) : 0.0;
     extra["workers"] = context.evaluator.workers();
-    r.extra_json = extra.dump();
+    r.extra_json = extra.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     context.record.WriteResult(r);
     LogInfo("best cost " + NumberText(result.best.value) + " after " + std::to_string(result.evaluations) +
             " evaluations (" + (result.stop_reasons.empty() ? std::string("?") : result.stop_reasons.front().name) +

@@ -71,8 +71,35 @@ TEST(ConfigNode, MissingFileIsAClearError) {
     LoadYamlFile("/nonexistent/dir/x.yaml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.yaml: cannot read"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.yaml: no such file"), std::string::npos) << e.what();
   }
+  try {
+    LoadYamlFile("/tmp");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/tmp: is a directory, not a YAML file"), std::string::npos) << e.what();
+  }
+}
+
+// Hostile YAML: aliases that expand exponentially ("billion laughs") and deep nesting are refused
+// with the file and line, in bounded memory and time.
+TEST(ConfigNode, AliasBombsAndDeepNestingAreRefused) {
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'j'; ++c) {
+    const char prev = static_cast<char>(c - 1);
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 10; ++k) bomb += std::string(k ? ", *" : "*") + prev;
+    bomb += "]\n";
+  }
+  try {
+    ParseYaml(bomb, "bomb.yaml");
+    FAIL() << "10^10 values were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nested YAML aliases"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ParseYaml(std::string(100000, '[') + std::string(100000, ']'), "deep.yaml"), ConfigError);
+  EXPECT_THROW(ParseYaml(std::string(300, '[') + std::string(300, ']'), "deep.yaml"), ConfigError);
 }
 
 }  // namespace

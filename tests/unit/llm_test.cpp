@@ -143,6 +143,43 @@ TEST_F(OpenAi, UnauthorizedShowsTheServersMessageWithoutTheKey) {
   EXPECT_EQ(r.error.find(kKey), std::string::npos) << r.error;
 }
 
+// Hostile servers: an absurd Retry-After is capped by backoff_max_s, invalid UTF-8 is replaced (and
+// recorded), a reply that echoes the key is redacted before anything keeps it, an oversized reply
+// is refused without being stored.
+TEST_F(OpenAi, HostileRepliesAreBounded) {
+  const auto start = std::chrono::steady_clock::now();
+  LlmReply r = Make("ratelimit-forever", "backoff_max_s: 0.2\n")->Complete({{"user", "hi", {}}});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, LlmStatus::kRateLimited);
+  EXPECT_LT(seconds, 5.0) << "Retry-After: 100000 must be capped by backoff_max_s";
+
+  r = Make("bad-utf8")->Complete({{"user", "hi", {}}});
+  ASSERT_EQ(r.status, LlmStatus::kOk) << r.error;
+  EXPECT_TRUE(r.invalid_utf8_replaced);
+  EXPECT_EQ(r.text, "caf\xEF\xBF\xBD \xEF\xBF\xBD\xEF\xBF\xBD ok");
+  bool replaced = true;
+  EXPECT_EQ(ToValidUtf8(r.text, &replaced), r.text);
+  EXPECT_FALSE(replaced);
+  testing::TempDir dir;
+  {
+    TranscriptWriter w(dir.path() / "t.jsonl");
+    w.Append({{"user", "hi \xff", {}}}, r, "openai");
+  }
+  const std::vector<TranscriptEntry> back = ReadTranscript(dir.path() / "t.jsonl");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].reply.text, r.text);
+
+  r = Make("echo-key")->Complete({{"user", "hi", {}}});
+  ASSERT_EQ(r.status, LlmStatus::kOk) << r.error;
+  EXPECT_EQ(r.text.find(kKey), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("[redacted]"), std::string::npos) << r.text;
+
+  r = Make("huge")->Complete({{"user", "hi", {}}});
+  EXPECT_EQ(r.status, LlmStatus::kServerError);
+  EXPECT_NE(r.error.find("exceeds max_reply_bytes"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.text.empty());
+}
+
 TEST_F(OpenAi, UnreachableServer) {
   const ConfigNode options =
       ParseYaml("base_url: http://127.0.0.1:1/v1\nmax_retries: 1\nbackoff_initial_s: 0.01\n", "test");

@@ -172,3 +172,29 @@ TEST(Suggest, ClosestMatch) {
 
 }  // namespace
 }  // namespace mops
+
+namespace mops {
+namespace {
+
+TEST(Options, NonFiniteNumbersAreRefused) {
+  struct One {
+    double sigma0 = 1;
+    std::vector<double> weights;
+    static void Declare(OptionsDeclaration<One>& d) {
+      d.Add("sigma0", &One::sigma0, "Step.");
+      d.Add("weights", &One::weights, "Weights.");
+    }
+  };
+  for (const char* text : {"sigma0: .inf", "sigma0: -.inf", "sigma0: .nan", "weights: [1, .inf]"}) {
+    const ConfigNode node = ParseYaml(text, "x.yaml");
+    try {
+      ParseOptions<One>(&node, OptionsContext{"o", "t/o", {}});
+      FAIL() << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(text).find("nan") != std::string::npos ? "expected a number" : "expected a finite number"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mops

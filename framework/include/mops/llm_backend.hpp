@@ -48,8 +48,12 @@ struct LlmReply {
   LlmUsage usage;
   double latency_s = 0;
   std::string error;  ///< why it failed, for people and for the run record
+  bool invalid_utf8_replaced = false;  ///< the text held invalid UTF-8, replaced by U+FFFD (recorded)
   explicit operator bool() const { return status == LlmStatus::kOk; }
 };
+
+/// `text` with every invalid UTF-8 sequence replaced by U+FFFD; `replaced` says whether any was.
+std::string ToValidUtf8(std::string_view text, bool* replaced);
 
 /// The base checks the conversation, times the call and makes sure a status was set; the plugin
 /// writes DoComplete. Complete is not required to be thread-safe.
