@@ -9,6 +9,7 @@
 #include <set>
 
 #include "mops/error.hpp"
+#include "mops/log.hpp"
 #include "mops/method.hpp"
 #include "mops/registry.hpp"
 #include "mops/suggest.hpp"
@@ -254,6 +255,7 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
     std::string name;
     SourceLocation where;
     bool none = false;
+    bool from_override = false;  // group=name on the command line or in a sweep
   };
   std::vector<std::pair<std::string, Choice>> choices;
   auto choose = [&](const std::string& group, Choice c) {
@@ -319,7 +321,7 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
     if (o.value.IsNull()) {
       choose(group, Choice{"", o.where, true});
     } else if (o.value.IsScalar()) {
-      choose(group, Choice{o.value.scalar(), o.where});
+      choose(group, Choice{o.value.scalar(), o.where, false, true});
     } else {
       problems.push_back(Diagnostic{o.where, "a preset choice must be a name, e.g. " + group + "=<preset>"});
     }
@@ -344,6 +346,18 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
                           "a preset must be a map with 'plugin' and optional 'options'");
       }
       node.Erase("description");
+      // Switching a group to a preset of another plugin (llm=openai on an experiment written for
+      // replay) replaces the experiment's own section for that group: its options were written for
+      // the other plugin.
+      const ConfigNode* body = experiment.Find(group);
+      const ConfigNode* body_plugin = body != nullptr && body->IsMap() ? body->Find("plugin") : nullptr;
+      const ConfigNode* preset_plugin = node.Find("plugin");
+      if (choice.from_override && body_plugin != nullptr && body_plugin->IsScalar() && preset_plugin != nullptr &&
+          preset_plugin->IsScalar() && body_plugin->scalar() != preset_plugin->scalar()) {
+        LogInfo(group + "=" + choice.name + " replaces the experiment's '" + group + "' section (plugin " +
+                body_plugin->scalar() + ", " + body->location().ToString() + ")");
+        experiment.Erase(group);
+      }
       root.Set(group, node, choice.where);
       composed.presets.push_back(PresetChoice{group, choice.name, *preset});
     } catch (const ConfigError& e) {

@@ -54,6 +54,21 @@ TEST_F(ExperimentTest, GroupOverrideSwitchesPreset) {
   EXPECT_EQ(c.root.Find("optimizer")->Find("description"), nullptr);
 }
 
+// The newcomer's path: an experiment written with one plugin's options (replay's transcript), run
+// with another preset of that group on the command line (llm=openai): the experiment's section for
+// the group is replaced, not merged into options the other plugin does not have.
+TEST_F(ExperimentTest, SwitchingAGroupToAnotherPluginReplacesTheExperimentsSection) {
+  dir_.Write("configs/optimizer/rs.yaml", "plugin: random_search\noptions: {sigma0: 0.2}\n");
+  const auto file = dir_.Write("configs/experiments/switch.yaml",
+                               "optimizer: {plugin: cmaes, options: {popsize: 6}}\n");
+  const Experiment e = ValidateExperiment(ComposeExperiment(file, ParseOverrides({"optimizer=rs"})), BuiltinRegistry());
+  EXPECT_EQ(e.Plugin(PluginKind::kOptimizer)->name, "random_search");
+  EXPECT_EQ(e.resolved.Find("optimizer")->Find("options")->Find("sigma0")->scalar(), "0.2");
+  // A preset of the same plugin keeps the experiment's options on top of it.
+  const Experiment same = ValidateExperiment(ComposeExperiment(file, ParseOverrides({"optimizer=cmaes"})), BuiltinRegistry());
+  EXPECT_EQ(same.resolved.Find("optimizer")->Find("options")->Find("popsize")->scalar(), "6");
+}
+
 TEST_F(ExperimentTest, ValidatesAndResolvesEveryOption) {
   const Experiment e = ValidateExperiment(ComposeExperiment(experiment_, {}), BuiltinRegistry());
   EXPECT_EQ(e.settings.name, "e");

@@ -231,6 +231,26 @@ TEST_F(OpenAi, ARecordedRunReplaysIdentically) {
   EXPECT_NE(extra.error.find("records 3 replies, and this is request 4"), std::string::npos) << extra.error;
 }
 
+// Hostile transcripts: a directory, a YAML file without a list of texts, invalid UTF-8 in a JSONL
+// line: each a ConfigError or PluginError naming the file, never a crash.
+TEST(Replay, BrokenTranscriptsAreNamedErrors) {
+  testing::TempDir dir;
+  dir.Write("d.yaml/inner", "x");
+  dir.Write("map.yaml", "replies: {a: 1}\n");
+  dir.Write("none.yaml", "other: 1\n");
+  dir.Write("texts.yaml", "replies: [[1, 2]]\n");
+  dir.Write("bad.jsonl", "{\"index\": 0, \"reply\": \"\xff\xfe\"}\n");
+  for (const char* f : {"d.yaml", "map.yaml", "none.yaml", "texts.yaml", "bad.jsonl"}) {
+    const ConfigNode options = ParseYaml("transcript: " + (dir.path() / f).string() + "\n", "t.yaml");
+    try {
+      BuiltinRegistry().Create<LlmBackend>("replay", &options, OptionsContext{"llm.options", "llm/replay", {}});
+      ADD_FAILURE() << f << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Replay, YamlRepliesAndMismatches) {
   TempDir dir;
   dir.Write("configs/llm/r.yaml", "plugin: replay\noptions:\n  transcript: ../../t/replies.yaml\n");
