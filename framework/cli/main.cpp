@@ -1,8 +1,13 @@
 // The mops command line: plugins, describe, validate, run, bench.
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -248,6 +253,12 @@ int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std
 int main(int argc, char** argv) {
   using namespace mops;
   using namespace mops::cli;
+  // A run of a local sweep ends with its sweep: SIGTERM when the parent dies (the run's handler
+  // then stops it between evaluations and records it as failed).
+  if (const char* parent = std::getenv("MOPS_SWEEP_PARENT"); parent != nullptr && *parent) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != static_cast<pid_t>(std::atol(parent))) raise(SIGTERM);  // it died already
+  }
   CLI::App app{"mops: meta-optimisation and program search for task and motion planning"};
   app.require_subcommand(1);
   GlobalFlags flags;

@@ -187,11 +187,21 @@ pid_t Start(const std::vector<std::string>& args, Redirect redirect) {
   std::vector<char*> argv;
   for (std::string& s : copy) argv.push_back(s.data());
   argv.push_back(nullptr);
+  // The children know their sweep: a run started by it ends (recording itself as failed) when the
+  // sweep process dies, instead of running on orphaned (see main.cpp, MOPS_SWEEP_PARENT).
+  std::vector<std::string> env_copy;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, "MOPS_SWEEP_PARENT=", 18) != 0) env_copy.emplace_back(*e);
+  }
+  env_copy.push_back("MOPS_SWEEP_PARENT=" + std::to_string(getpid()));
+  std::vector<char*> envp;
+  for (std::string& e : env_copy) envp.push_back(e.data());
+  envp.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   redirect(&fa);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) {
     const bool slurm = args[0] == "sbatch" || args[0] == "squeue";
@@ -270,6 +280,11 @@ int RunLocal(const GlobalFlags& flags, const SweepArgs& a, const PreparedSweep& 
       ++done;
     } else {
       ++failed;
+      // A run killed before it could record its end (SIGKILL, a crash) is recorded as failed here.
+      MarkFailedIfRunning(p.out / RunDir(it->second),
+                          WIFSIGNALED(status) ? "the run's process was killed by signal " + std::to_string(WTERMSIG(status))
+                                              : "the run's process exited with code " + std::to_string(WEXITSTATUS(status)) +
+                                                    " without recording its end");
       LogWarning("run " + std::to_string(it->second) + " (" + p.sweep.runs[it->second].label +
                  ") failed; see " + (p.out / (RunDir(it->second) + ".log")).string());
     }

@@ -201,6 +201,7 @@ RunRecord::RunRecord(fs::path directory, const Experiment& experiment, std::stri
   j["host_fingerprint"] = std::string(HostFingerprint());
   j["machine"] = {{"host", machine.host}, {"cpu", machine.cpu}, {"cores", machine.cores}, {"os", machine.os}};
   j["start_time"] = IsoTimeUtc(start_wall_);
+  j["pid"] = static_cast<long long>(getpid());
   base_json_ = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   Write("running", "", "", false);
   csv_ = std::fopen((directory_ / "evaluations.csv").c_str(), "w");
@@ -211,6 +212,21 @@ RunRecord::RunRecord(fs::path directory, const Experiment& experiment, std::stri
 
 RunRecord::~RunRecord() {
   if (csv_ != nullptr) std::fclose(csv_);
+}
+
+bool MarkFailedIfRunning(const fs::path& directory, const std::string& message) {
+  try {
+    const fs::path file = directory / "run.json";
+    nlohmann::json j = nlohmann::json::parse(ReadFile(file));
+    if (!j.is_object() || j.value("status", "") != "running") return false;
+    j["status"] = "failed";
+    j["message"] = message;
+    j["end_time"] = IsoTimeUtc(std::chrono::system_clock::now());
+    WriteFileAtomic(file, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 std::string NumberText(double v) {

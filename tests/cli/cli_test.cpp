@@ -1,7 +1,11 @@
 // The mops command line, run as a user runs it.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -299,6 +303,69 @@ TEST(CliSweep, RunsEveryRunResumesAndReports) {
   r = testing::RunCli({"sweep", bad.string(), "--out", (dir.path() / "bad").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(fs::exists(dir.path() / "bad" / "run_0"));
+}
+
+// Killing a sweep ends its runs too (they are not left running, reparented to init), and each
+// records itself as failed; a run killed outright is recorded as failed by its sweep.
+TEST(CliSweep, KilledSweepsAndRunsAreRecordedAsFailed) {
+  testing::TempDir dir;
+  const fs::path base = fs::path(MOPS_SOURCE_DIR) / "configs/experiments/draw_star.yaml";
+  const auto sweep = dir.Write("long.yaml", "base: " + base.string() + "\nseeds: [1, 2]\n"
+                                            "overrides: {method.options.budget: 1000000, method.options.max_feedbacks: 0,"
+                                            " method.options.stop_at_target: false, run.workers: 1, llm.options.start: 1}\n");
+  auto start = [&](const fs::path& out) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+      execl(MOPS_CLI, MOPS_CLI, "--quiet", "sweep", sweep.c_str(), "--jobs", "2", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  };
+  auto rows = [](const fs::path& csv) {
+    std::ifstream in(csv);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  auto status = [](const fs::path& run) {
+    try {
+      return nlohmann::json::parse(ReadFile(run / "run.json")).value("status", "");
+    } catch (...) {
+      return std::string();
+    }
+  };
+  auto wait_for = [](const std::function<bool()>& done) {
+    for (int i = 0; i < 600 && !done(); ++i) usleep(50000);
+    return done();
+  };
+  // 1. SIGKILL the sweep: both runs stop and record "failed".
+  const fs::path out = dir.path() / "killed";
+  const pid_t sweep_pid = start(out);
+  ASSERT_TRUE(wait_for([&] { return rows(out / "run_0/evaluations.csv") > 2 && rows(out / "run_1/evaluations.csv") > 2; }));
+  kill(sweep_pid, SIGKILL);
+  waitpid(sweep_pid, nullptr, 0);
+  EXPECT_TRUE(wait_for([&] { return status(out / "run_0") == "failed" && status(out / "run_1") == "failed"; }))
+      << status(out / "run_0") << " " << status(out / "run_1");
+  for (const char* r : {"run_0", "run_1"}) {
+    const auto run = nlohmann::json::parse(ReadFile(out / r / "run.json"));
+    EXPECT_NE(run.value("message", "").find("stopped by a signal"), std::string::npos) << run.dump();
+    const long long child = run.value("pid", 0LL);
+    EXPECT_TRUE(wait_for([&] { return child > 0 && kill(static_cast<pid_t>(child), 0) != 0; })) << "run " << r << " still running";
+  }
+  // 2. SIGKILL one run: its sweep records it as failed.
+  const fs::path out2 = dir.path() / "one";
+  const pid_t sweep2 = start(out2);
+  ASSERT_TRUE(wait_for([&] { return rows(out2 / "run_0/evaluations.csv") > 2; }));
+  const long long child = nlohmann::json::parse(ReadFile(out2 / "run_0/run.json")).value("pid", 0LL);
+  ASSERT_GT(child, 0);
+  kill(static_cast<pid_t>(child), SIGKILL);
+  EXPECT_TRUE(wait_for([&] { return status(out2 / "run_0") == "failed"; }));
+  EXPECT_NE(nlohmann::json::parse(ReadFile(out2 / "run_0/run.json")).value("message", "").find("killed by signal 9"),
+            std::string::npos);
+  kill(sweep2, SIGTERM);
+  waitpid(sweep2, nullptr, 0);
 }
 
 }  // namespace

@@ -50,6 +50,10 @@ std::string IsoTimeUtc(std::chrono::system_clock::time_point t);
 std::filesystem::path CreateRunDirectory(const std::filesystem::path& out, const std::string& name,
                                          std::int64_t seed);
 
+/// When `directory`'s run.json still says "running" (its process died without recording its end),
+/// rewrites it as "failed" with `message` and an end time. Returns whether it did. Never throws.
+bool MarkFailedIfRunning(const std::filesystem::path& directory, const std::string& message);
+
 /// A number with every digit (shortest round-trip is not guaranteed, but %.17g reads back exactly).
 std::string NumberText(double v);
 /// A number for people and for the LLM (%.6g).
