@@ -182,7 +182,7 @@ std::string ProgressText(const std::string& name, int done, int failed, std::siz
 
 // Starts args[0] (looked up on PATH) after `redirect` has added its file actions.
 template <class Redirect>
-pid_t Start(const std::vector<std::string>& args, Redirect redirect) {
+pid_t Start(const std::vector<std::string>& args, Redirect redirect, bool child_run = false) {
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
   for (std::string& s : copy) argv.push_back(s.data());
@@ -190,10 +190,11 @@ pid_t Start(const std::vector<std::string>& args, Redirect redirect) {
   // The children know their sweep: a run started by it ends (recording itself as failed) when the
   // sweep process dies, instead of running on orphaned (see main.cpp, MOPS_SWEEP_PARENT).
   std::vector<std::string> env_copy;
+  // Only a local run is tied to this process: sbatch passes its environment on to the Slurm job.
   for (char** e = environ; *e != nullptr; ++e) {
     if (std::strncmp(*e, "MOPS_SWEEP_PARENT=", 18) != 0) env_copy.emplace_back(*e);
   }
-  env_copy.push_back("MOPS_SWEEP_PARENT=" + std::to_string(getpid()));
+  if (child_run) env_copy.push_back("MOPS_SWEEP_PARENT=" + std::to_string(getpid()));
   std::vector<char*> envp;
   for (std::string& e : env_copy) envp.push_back(e.data());
   envp.push_back(nullptr);
@@ -213,10 +214,13 @@ pid_t Start(const std::vector<std::string>& args, Redirect redirect) {
 
 // Starts a run with its stdout and stderr in `log`.
 pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
-  return Start(args, [&](posix_spawn_file_actions_t* fa) {
-    posix_spawn_file_actions_addopen(fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(fa, 1, 2);
-  });
+  return Start(
+      args,
+      [&](posix_spawn_file_actions_t* fa) {
+        posix_spawn_file_actions_addopen(fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(fa, 1, 2);
+      },
+      true);
 }
 
 // Runs a command and returns its exit code and what it printed (stdout and stderr together).
