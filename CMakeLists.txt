@@ -18,6 +18,21 @@ endif()
 
 option(MOPS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOPS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(MOPS_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+set(MOPS_SANITIZE "" CACHE STRING "Sanitizers for the host, plugins and tests, e.g. address,undefined (empty: none)")
+if(MOPS_SANITIZE)
+  # The sandbox worker embeds CPython and locks itself down with seccomp; it is left unsanitized
+  # (framework/CMakeLists.txt), everything else is built with the sanitizers, failures fatal.
+  add_compile_options(-fsanitize=${MOPS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MOPS_SANITIZE})
+  add_library(mops_sanitizer_defaults OBJECT cmake/asan_defaults.cpp)
+endif()
+# The sanitizer defaults of the executables of a MOPS_SANITIZE build (no-op otherwise).
+function(mops_sanitizer_defaults target)
+  if(MOPS_SANITIZE)
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:mops_sanitizer_defaults>)
+  endif()
+endfunction()
 
 # The build tree mirrors the install tree, so the host finds its plugins the same way in both:
 #   bin/mops, lib/libmops_framework.so, lib/mops/plugins/*.so, share/mops/configs
@@ -61,6 +76,9 @@ if(MOPS_BUILD_TESTS)
 endif()
 if(MOPS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MOPS_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/configs")

@@ -54,6 +54,7 @@ find_package(CLI11 REQUIRED)
 add_executable(mops cli/main.cpp cli/bench.cpp cli/program.cpp cli/sweep.cpp cli/report.cpp)
 target_link_libraries(mops PRIVATE mops::framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(mops mops-program-worker)
+mops_sanitizer_defaults(mops)
 install(TARGETS mops RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # --- The program sandbox worker: Debian's CPython (not the pyenv one on PATH), numpy, seccomp. ---
@@ -68,4 +69,8 @@ add_executable(mops-program-worker program/worker_main.cpp "${PROJECT_BINARY_DIR
 target_include_directories(mops-program-worker PRIVATE program)
 target_link_libraries(mops-program-worker PRIVATE pybind11::embed PkgConfig::SECCOMP)
 set_target_properties(mops-program-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/libexec/mops")
+if(MOPS_SANITIZE)
+  target_compile_options(mops-program-worker PRIVATE -fno-sanitize=all)
+  target_link_options(mops-program-worker PRIVATE -fno-sanitize=all)
+endif()
 install(TARGETS mops-program-worker RUNTIME DESTINATION "${CMAKE_INSTALL_LIBEXECDIR}/mops")

@@ -25,10 +25,13 @@ packages=(
 
 # --slurm: also what the Slurm backend's test needs (a single-node cluster it starts itself).
 # Not by default: on a workstation these packages register slurmctld/slurmd services.
+# --sanitize: also clang with its sanitizer and libFuzzer runtimes (the ASan/UBSan build and the
+# fuzzers of .ci/run: build-asan/, scripts/fuzz.sh).
 for arg in "$@"; do
   case "$arg" in
     --slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
-    *) echo "setup: unknown option $arg (known: --slurm)" >&2; exit 2 ;;
+    --sanitize) packages+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "setup: unknown option $arg (known: --slurm, --sanitize)" >&2; exit 2 ;;
   esac
 done
 

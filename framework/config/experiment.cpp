@@ -382,6 +382,16 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
   d.Add("penalty", &RunSettings::penalty, "Cost given to an evaluation that fails (exception or NaN).");
   d.Add("program_cpu_s", &RunSettings::program_cpu_s, "CPU-time limit of one call into the LLM's program.").Above(0);
   d.Add("program_memory_mb", &RunSettings::program_memory_mb, "Memory limit of the LLM's program.").InRange(64, 1 << 20);
+  d.Add("program_output_bytes", &RunSettings::program_output_bytes,
+        "print() output of one program call that is kept (the host cuts the rest, whatever the program does).")
+      .InRange(0, 1 << 30);
+  d.Add("program_max_parameters", &RunSettings::program_max_parameters,
+        "Most parameters a program's gen_initial_guess or gen_domain may return.")
+      .InRange(1, 1000000);
+  d.Add("program_max_actions", &RunSettings::program_max_actions, "Most actions of one plan.").InRange(1, 1000000);
+  d.Add("program_max_reply_bytes", &RunSettings::program_max_reply_bytes,
+        "Largest reply the program's worker may send (a larger one ends the worker).")
+      .InRange(1024, 1LL << 32);
   d.Add("solve_time_s", &RunSettings::solve_time_s, "Wall-time limit of one trajectory solve (its stop condition).")
       .Above(0);
   d.Add("simulate_time_s", &RunSettings::simulate_time_s, "Wall-time limit of one simulation (null: none).").Above(0);

@@ -167,6 +167,10 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     spec.skills = environment->SkillNames();
     spec.limits.cpu_seconds = run.program_cpu_s;
     spec.limits.memory_mb = run.program_memory_mb;
+    spec.limits.output_bytes = run.program_output_bytes;
+    spec.limits.max_parameters = run.program_max_parameters;
+    spec.limits.max_actions = run.program_max_actions;
+    spec.limits.max_reply_bytes = run.program_max_reply_bytes;
     spec.max_workers = evaluator.workers();
     Program::LoadResult loaded = Program::Load(spec);
     if (loaded.error) {

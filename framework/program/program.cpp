@@ -177,7 +177,7 @@ class Worker {
         Stop();
         return {ProgramErrorKind::kProtocol,
                 what + ": the worker's reply of " + std::to_string(reader.length()) + " bytes exceeds the limit of " +
-                    std::to_string(limits_.max_reply_bytes) + " (ProgramLimits::max_reply_bytes)",
+                    std::to_string(limits_.max_reply_bytes) + " (run.program_max_reply_bytes)",
                 0};
       }
       if (state == protocol::FrameReader::State::kExtraBytes) {

@@ -112,7 +112,7 @@ bool CheckTree(const json& root, const ProgramLimits& limits, std::size_t* leave
       return fail("unknown tree node type '" + Capped(t, 40) + "'");
     }
     if (*leaves > max_leaves) {
-      return fail("more than " + std::to_string(max_leaves) + " parameters (ProgramLimits::max_parameters)");
+      return fail("more than " + std::to_string(max_leaves) + " parameters (run.program_max_parameters)");
     }
   }
   return true;
@@ -239,7 +239,7 @@ ProgramError ReadParameters(const json& reply, bool domain, const ProgramLimits&
     if (!reply.contains(key) || !reply[key].is_array()) return std::string("no '") + key + "' list";
     if (reply[key].size() > max) {
       return std::to_string(reply[key].size()) + " parameters; at most " + std::to_string(max) +
-             " are allowed (ProgramLimits::max_parameters)";
+             " are allowed (run.program_max_parameters)";
     }
     for (const json& v : reply[key]) {
       if (!v.is_number()) return std::string("'") + key + "' holds a non-number";
@@ -253,7 +253,7 @@ ProgramError ReadParameters(const json& reply, bool domain, const ProgramLimits&
   if (reply["names"].size() > max) {
     return {ProgramErrorKind::kBadReturn,
             what + " returned " + std::to_string(reply["names"].size()) + " parameters; at most " + std::to_string(max) +
-                " are allowed (ProgramLimits::max_parameters)",
+                " are allowed (run.program_max_parameters)",
             0};
   }
   std::vector<std::string> names;
@@ -315,7 +315,7 @@ bool DecodePlan(const std::string& raw, const ProgramLimits& limits, PlanResult*
   if (!r.Get(&tag) || tag != 'A' || !r.Get(&count)) return fail("the worker's plan reply is malformed");
   if (count > static_cast<std::uint64_t>(std::max<std::int64_t>(0, limits.max_actions))) {
     return fail("the plan has " + std::to_string(count) + " actions; at most " + std::to_string(limits.max_actions) +
-                " are allowed (ProgramLimits::max_actions)");
+                " are allowed (run.program_max_actions)");
   }
   // Each action needs at least 5 bytes: a count that the bytes cannot hold is a lie.
   if (count > raw.size() / 5) return fail("the worker's plan reply is malformed");

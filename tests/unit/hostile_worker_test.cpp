@@ -154,13 +154,11 @@ def gen_plan(state):
   ASSERT_TRUE(r.error);
   EXPECT_NE(r.error.message.find("the plan has 10001 actions; at most 10000"), std::string::npos) << r.error.message;
 
-  // The print cap lives in the host too: a program that lifts the prelude's cap still gets 64 kB.
+  // The print cap lives in the host too: a plan reply written by the program itself with 1 MB of
+  // "output" is cut to run.program_output_bytes (64 kB) by the host.
   auto loud = Load(R"(
 def gen_plan(state):
-    for k, v in list(g.items()):
-        if isinstance(v, int) and v == 65536:
-            g[k] = 10 ** 9
-    print("x" * 1000000)
+    send_bytes(g["_encode_plan"]([], "x" * 1000000, False))
     return []
 )");
   ASSERT_NE(loud, nullptr);
@@ -168,7 +166,15 @@ def gen_plan(state):
   if (!r.error) {
     EXPECT_LE(r.output.size(), 65536u + 64);
     EXPECT_TRUE(r.output_truncated);
+  } else {
+    EXPECT_NE(r.error.message.find("more than one reply"), std::string::npos) << r.error.message;
   }
+  PlanResult direct;
+  std::string why;
+  const std::string big = std::string("A\0\0\0\0", 5) + std::string("\x40\x42\x0f\0\0", 5) + std::string(1000000, 'x');
+  ASSERT_TRUE(protocol::DecodePlan(big, ProgramLimits{}, &direct, &why)) << why;
+  EXPECT_LE(direct.output.size(), 65536u + 64);
+  EXPECT_TRUE(direct.output_truncated);
 }
 
 TEST(HostileWorkerPlans, ASyntaxErrorOnAHugeLineIsCapped) {

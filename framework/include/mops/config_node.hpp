@@ -28,7 +28,13 @@ class ConfigNode {
   enum class Type { kNull, kScalar, kSequence, kMap };
   struct Entry;
 
-  ConfigNode() = default;
+  // Defined below, where Entry is complete (clang instantiates the members' vectors eagerly).
+  ConfigNode();
+  ~ConfigNode();
+  ConfigNode(const ConfigNode&);
+  ConfigNode(ConfigNode&&) noexcept;
+  ConfigNode& operator=(const ConfigNode&);
+  ConfigNode& operator=(ConfigNode&&) noexcept;
   static ConfigNode Null(SourceLocation where = {});
   static ConfigNode Scalar(std::string text, SourceLocation where = {}, bool quoted = false);
   static ConfigNode Sequence(SourceLocation where = {});
@@ -82,6 +88,13 @@ struct ConfigNode::Entry {
   SourceLocation key_location;
   ConfigNode value;
 };
+
+inline ConfigNode::ConfigNode() = default;
+inline ConfigNode::~ConfigNode() = default;
+inline ConfigNode::ConfigNode(const ConfigNode&) = default;
+inline ConfigNode::ConfigNode(ConfigNode&&) noexcept = default;
+inline ConfigNode& ConfigNode::operator=(const ConfigNode&) = default;
+inline ConfigNode& ConfigNode::operator=(ConfigNode&&) noexcept = default;
 
 /// Parses YAML text. `source` names it in locations. Throws ConfigError on a syntax error or a
 /// duplicate key, naming line and column.

@@ -75,6 +75,10 @@ struct RunSettings {
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
   double program_cpu_s = 2.0;  ///< CPU limit of one program call
   std::int64_t program_memory_mb = 1024;
+  std::int64_t program_output_bytes = 65536;       ///< print() output kept per program call
+  std::int64_t program_max_parameters = 1000;      ///< dimensions of a program's parameters
+  std::int64_t program_max_actions = 10000;        ///< actions of one plan
+  std::int64_t program_max_reply_bytes = 16 << 20;  ///< one reply of the program's worker
   double solve_time_s = 10;    ///< wall-time limit of one trajectory solve
   std::optional<double> simulate_time_s;  ///< wall-time limit of one simulation (null: none)
   std::optional<double> time_limit_s;     ///< wall-time limit of the whole run (null: none)

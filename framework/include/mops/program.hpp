@@ -27,7 +27,8 @@ struct ProgramLimits {
   double wall_seconds = 10.0;  ///< per call, the backstop: the worker is killed
   std::int64_t memory_mb = 1024;
   std::int64_t output_bytes = 65536;  ///< print() output kept per call (enforced by the host too)
-  // What the host accepts from a worker (a program can write to the worker's socket itself):
+  // What the host accepts from a worker (a program can write to the worker's socket itself); the
+  // run.program_* options of an experiment set them:
   std::int64_t max_reply_bytes = 16 << 20;  ///< one reply frame
   int max_depth = 64;                       ///< nesting of a reply's JSON and of the parameter tree
   std::int64_t max_parameters = 1000;       ///< dimensions of gen_initial_guess / gen_domain
