@@ -98,12 +98,33 @@ TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
                                              "Available optimizer presets: cmaes, random_search"},
       {"defaults: {optimizer: cmaes}\n", {"seed"}, "command-line override 'seed': an override must have the form"},
       {"defaults: {optimizer: cmaes}\n", {"seed=x"}, "command-line override 'seed=x': 'seed': expected an integer"},
+      // Hostile configs: empty or null plugin selections, infinite numbers, alias bombs.
+      {"defaults: {optimizer: cmaes}\n", {"optimizer="}, "command-line override 'optimizer=': 'optimizer' is empty"},
+      {"defaults: {optimizer: cmaes}\ntask: ~\n", {}, ":2:7: 'task' is empty"},
+      {"defaults: {optimizer: cmaes}\noptimizer: {options: {sigma0: .inf}}\n", {},
+       ":2:31: 'optimizer.options.sigma0' (optimizer/cmaes): expected a finite number, got '.inf'"},
+      {"a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+       "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\n"
+       "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n",
+       {}, ":1:32: the document expands to more than 200000 values (nested YAML aliases?); refused"},
   };
   for (const Case& c : cases) {
     const auto r = Validate(c.text, c.overrides);
     EXPECT_EQ(r.exit_code, 2) << c.text;
     const std::string expected = Has(c.expected, "command-line") ? c.expected : Path() + c.expected;
     EXPECT_TRUE(Has(r.err, expected)) << "expected: " << expected << "\ngot: " << r.err;
+  }
+}
+
+// A config that is missing or a directory is a configuration error (exit 2) naming the path.
+TEST_F(Cli, AMissingOrDirectoryConfigExitsTwoNamingIt) {
+  for (const std::string& command : {"validate", "run", "sweep"}) {
+    auto r = testing::RunCli({command, (dir_.path() / "nope.yaml").string()});
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+    EXPECT_TRUE(Has(r.err, "nope.yaml: no such file")) << r.err;
+    r = testing::RunCli({command, dir_.path().string()});
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+    EXPECT_TRUE(Has(r.err, "is a directory, not a YAML file")) << r.err;
   }
 }
 
