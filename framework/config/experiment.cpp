@@ -434,12 +434,9 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
   for (const std::string& group : ConfigGroups()) {
     const ConfigNode::Entry* entry = root.FindEntry(group);
     const PluginKind kind = *KindOfGroup(group);
-    // No method section: the default method (an optimiser on a test function).
-    ConfigNode implicit;
-    if (kind == PluginKind::kMethod && entry == nullptr) {
-      implicit = ConfigNode::Map(SourceLocation{composed.file.string(), 1, 1});
-      implicit.Set("plugin", ConfigNode::Scalar(kDefaultMethod, SourceLocation{composed.file.string(), 1, 1}));
-    }
+    // No method section: the default method (an optimiser on a test function), as an empty section
+    // (a method section without `plugin` names it below).
+    const ConfigNode no_section = ConfigNode::Map(SourceLocation{composed.file.string(), 1, 1});
     if (entry != nullptr && entry->value.IsNull()) {
       problems.push_back(Diagnostic{entry->value.location(),
                                     "'" + group + "' is empty: pick a preset (defaults: {" + group +
@@ -447,8 +444,8 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
                                         JoinNames(registry.Names(kind)) + ")"});
       continue;
     }
-    if (entry == nullptr && implicit.IsNull()) continue;
-    const ConfigNode& section = entry ? entry->value : implicit;
+    if (entry == nullptr && kind != PluginKind::kMethod) continue;
+    const ConfigNode& section = entry ? entry->value : no_section;
     if (!section.IsMap()) {
       problems.push_back(Diagnostic{section.location(), "'" + group + "' must be a map with 'plugin' and 'options' "
                                                         "(or pick a preset: defaults: {" + group + ": <preset>})"});
