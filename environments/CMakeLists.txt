@@ -1,2 +1,3 @@
 # Domains: each environment folder holds its SDK (sdk/), the environment plugin, its tasks and prompts.
 add_subdirectory(draw)
+add_subdirectory(push)

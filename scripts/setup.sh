@@ -17,7 +17,8 @@ packages=(
   pybind11-dev python3-dev python3-numpy  # the program sandbox embeds Debian's CPython (/usr/bin/python3)
   libseccomp-dev                          # ... and locks it down with seccomp
   libcurl4-openssl-dev                    # the openai LLM backend
-  libcairo2-dev                           # camera images of drawings
+  libcairo2-dev                           # camera images of drawings and of table scenes
+  libmujoco-dev                           # the mujoco simulator (pushing)
   gnuplot-nox                             # cost plots
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   python3-cmaes                           # the peer in benchmarks/ (run with /usr/bin/python3)

@@ -108,6 +108,19 @@ RobotModel RobotModel::FromUrdf(std::string_view xml, const std::string& source)
       }
       link.collisions.push_back(s);
     }
+    if (const tinyxml2::XMLElement* in = l->FirstChildElement("inertial")) {
+      const tinyxml2::XMLElement* mass = in->FirstChildElement("mass");
+      const tinyxml2::XMLElement* inertia = in->FirstChildElement("inertia");
+      if (mass == nullptr || inertia == nullptr) Fail(source, in, "an <inertial> needs <mass value> and <inertia>");
+      link.inertial.mass = Number(source, mass, "value", true);
+      if (!(link.inertial.mass > 0)) Fail(source, mass, "the mass must be positive");
+      link.inertial.origin = Origin(source, in);
+      const double ixx = Number(source, inertia, "ixx", true), iyy = Number(source, inertia, "iyy", true),
+                   izz = Number(source, inertia, "izz", true), ixy = Number(source, inertia, "ixy", false),
+                   ixz = Number(source, inertia, "ixz", false), iyz = Number(source, inertia, "iyz", false);
+      link.inertial.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+      if (!(ixx > 0 && iyy > 0 && izz > 0)) Fail(source, inertia, "ixx, iyy and izz must be positive");
+    }
     model.links_.push_back(std::move(link));
   }
   for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
@@ -149,6 +162,8 @@ RobotModel RobotModel::FromUrdf(std::string_view xml, const std::string& source)
         joint.lower = Number(source, limit, "lower", false, 0);
         joint.upper = Number(source, limit, "upper", false, 0);
         joint.max_velocity = Number(source, limit, "velocity", true);
+        joint.effort = Number(source, limit, "effort", false, INFINITY);
+        if (!(joint.effort > 0)) Fail(source, limit, "effort must be positive");
         if (joint.lower > joint.upper) Fail(source, limit, "lower > upper");
       }
     }

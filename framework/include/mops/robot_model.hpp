@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -52,6 +53,7 @@ struct RobotJoint {
   Pose origin;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double lower = 0, upper = 0, max_velocity = 0;
+  double effort = INFINITY;  ///< the largest force or torque (<limit effort>); infinite when not given
   int mimic = -1;  ///< joint index this joint follows (value = multiplier * that + offset)
   double mimic_multiplier = 1, mimic_offset = 0;
   int dof = -1;             ///< index in q, or -1 (fixed, frozen or mimic)
@@ -60,10 +62,19 @@ struct RobotJoint {
   int line = 0;             ///< line in the URDF
 };
 
+/// A link's mass properties (URDF <inertial>): the inertia tensor about the centre of mass, in
+/// the axes of `origin` (the centre of mass frame in link coordinates).
+struct LinkInertial {
+  double mass = 0;  ///< 0: the link has no <inertial>
+  Pose origin;
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
 struct RobotLink {
   std::string name;
   int parent_joint = -1;
   std::vector<CollisionShape> collisions;
+  LinkInertial inertial;
   int line = 0;
 };
 

@@ -1,0 +1,265 @@
+// The pushing domain (shared/reference/mops-reference.md §3): a Panda at the edge of a table with
+// six blocks (scene `blocks`: the circle and line tasks) or a red block, a wall and a target marker
+// (scene `wall`). Its skill push_motion(sx, sy, ex, ey) compiles into one trajectory problem per push
+// (an approach, then a straight push with the fingertips at the push height); the simulator plays
+// it with the blocks in contact (mujoco), and the outcome is where the bodies and the gripper ended.
+// Infeasible actions (no converged motion) stop the plan; the tasks add their penalty.
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "mops/environment.hpp"
+#include "mops/error.hpp"
+#include "mops/push/outcome.hpp"
+#include "mops/push/scene.hpp"
+#include "mops/push/skill.hpp"
+
+namespace mops::push {
+namespace {
+
+struct PushOptions {
+  SceneKind scene = SceneKind::kBlocks;
+  bool reference_compat = false;
+  int phase_steps = 16;
+  double phase_seconds = 1.0;
+  double push_height = 0.035;
+  double lift_height = 0.12;
+  Approach approach = Approach::kLifted;
+  double smooth_weight = 0.1;
+  double down_weight = 1.0;
+
+  static void Declare(OptionsDeclaration<PushOptions>& d) {
+    d.Add("scene", &PushOptions::scene, {{"blocks", SceneKind::kBlocks}, {"wall", SceneKind::kWall}},
+          "blocks: the six blocks of the circle and line tasks; wall: the red block, the wall and the target.");
+    d.Add("reference_compat", &PushOptions::reference_compat,
+          "The reference's execution: blocks dropped from z 0.7, push at table + 5 cm, direct approach, 32 steps "
+          "per phase (pair it with configs/simulator/mujoco_reference.yaml).");
+    d.Add("phase_steps", &PushOptions::phase_steps, "Steps of each phase of a push (approach, push).").InRange(4, 200);
+    d.Add("phase_seconds", &PushOptions::phase_seconds,
+          "Duration of each phase (s): a 0.3 m push at 1 s takes 0.3 m/s.")
+        .Above(0);
+    d.Add("push_height", &PushOptions::push_height,
+          "Height of the fingertips' centre above the table top while pushing (m; the reference's 0.05 tips the "
+          "5-6 cm blocks).")
+        .Above(0);
+    d.Add("lift_height", &PushOptions::lift_height, "lifted approach: height above the table top mid-approach (m).").Above(0);
+    d.Add("approach", &PushOptions::approach, {{"lifted", Approach::kLifted}, {"direct", Approach::kDirect}},
+          "lifted: over the blocks, then down onto the start; direct: straight to the start (the reference's, which "
+          "can sweep through blocks).");
+    d.Add("smooth_weight", &PushOptions::smooth_weight, "Weight of the acceleration cost.").AtLeast(0);
+    d.Add("down_weight", &PushOptions::down_weight, "Weight of keeping the hand pointing down.").AtLeast(0);
+  }
+};
+
+constexpr const char* kCamera = "top";
+
+CameraModel TopCamera() {
+  CameraModel c;
+  c.name = kCamera;
+  c.pose.p = {0, 0.15, 2.0};
+  c.pose.R.col(0) = Eigen::Vector3d::UnitX();
+  c.pose.R.col(1) = -Eigen::Vector3d::UnitY();
+  c.pose.R.col(2) = -Eigen::Vector3d::UnitZ();
+  c.width = 640;
+  c.height = 480;
+  c.fx = c.fy = 560;
+  c.cx = 320;
+  c.cy = 240;
+  return c;
+}
+
+class PushEnvironment final : public Environment {
+ public:
+  explicit PushEnvironment(const PushOptions& o) : built_(BuildScene(o.scene, o.reference_compat)) {
+    skill_.phase_steps = o.phase_steps;
+    skill_.phase_seconds = o.phase_seconds;
+    skill_.push_height = o.push_height;
+    skill_.lift_height = o.lift_height;
+    skill_.approach = o.approach;
+    skill_.smooth_weight = o.smooth_weight;
+    skill_.down_weight = o.down_weight;
+    if (o.reference_compat) {
+      skill_.push_height = 0.05;
+      skill_.approach = Approach::kDirect;
+      skill_.phase_steps = 32;
+    }
+    built_.scene.AddCamera(TopCamera());
+    for (const Body& b : built_.scene.bodies()) {
+      if (b.mass == 0 && b.shape != Body::Shape::kPlane) obstacles_.push_back(b);
+    }
+  }
+
+  std::vector<SkillInfo> Skills() const override {
+    return {{"push_motion", "Action(\"push_motion\", [start_x, start_y, end_x, end_y])",
+             "moves the hand down to (start_x, start_y) just above the table and pushes in a straight line to "
+             "(end_x, end_y), in world metres"}};
+  }
+  const Scene& InitialScene() const override { return built_.scene; }
+  ProgramState ProgramStateOf(const Scene& scene) const override {
+    ProgramState s;
+    s.class_name = "PushState";
+    s.frames = ProgramFrames(built_.frames, BodiesAndMarkers(scene));
+    return s;
+  }
+  std::string StateText(const Scene& scene) const override {
+    return push::StateText(ProgramFrames(built_.frames, BodiesAndMarkers(scene)));
+  }
+  /// <prefix>/share/mops/prompts/push when installed, else the source tree's environments/push/prompts.
+  std::filesystem::path PromptDirectory() const override {
+    std::error_code ec;
+    const std::filesystem::path plugin = boost::dll::this_line_location(ec);
+    const std::filesystem::path installed =
+        plugin.parent_path().parent_path().parent_path().parent_path() / "share" / "mops" / "prompts" / "push";
+    return std::filesystem::is_directory(installed) ? installed : std::filesystem::path(MOPS_PUSH_PROMPTS_DIR);
+  }
+
+ protected:
+  void DoCompile(const std::vector<Action>& actions, const Scene& scene, CompileResult* result) const override {
+    const char* names[] = {"start_x", "start_y", "end_x", "end_y"};
+    for (std::size_t i = 0; i < actions.size(); ++i) {
+      const Action& a = actions[i];
+      const std::string which = "action " + std::to_string(i) + " ('" + a.name + "')";
+      if (a.params.size() != 4) {
+        result->error = which + " needs 4 numbers [start_x, start_y, end_x, end_y], got " + std::to_string(a.params.size());
+        return;
+      }
+      double v[4];
+      for (int k = 0; k < 4; ++k) {
+        const double* number = std::get_if<double>(&a.params[static_cast<std::size_t>(k)]);
+        if (number == nullptr) {
+          result->error = which + ": " + names[k] + " is not a number";
+          return;
+        }
+        v[k] = *number;
+        if (std::abs(v[k]) > 5) {
+          std::ostringstream m;
+          m << which << ": " << names[k] << " = " << v[k] << " is not on the table (|x|, |y| <= 5 m)";
+          result->error = m.str();
+          return;
+        }
+      }
+      try {
+        result->segments.push_back(Segment{static_cast<int>(i),
+                                           CompilePush({v[0], v[1]}, {v[2], v[3]}, scene.robot_ptr(), scene.base(),
+                                                       scene.q(), obstacles_, skill_)});
+      } catch (const UsageError& e) {
+        result->error = which + ": " + e.what();
+        return;
+      }
+    }
+    result->observe.frames = {kGripper};
+    result->ok = true;
+  }
+
+  std::shared_ptr<const Outcome> DoInterpret(const Scene& scene, const PlanExecution& plan,
+                                             const Rollout& rollout) const override {
+    auto outcome = std::make_shared<PushOutcome>();
+    const std::vector<Body>& bodies = rollout.bodies.size() == scene.bodies().size() ? rollout.bodies : scene.bodies();
+    for (const Body& b : bodies) {
+      outcome->bodies.push_back(BodyState{b.name, b.pose, b.size, b.color, b.mass > 0 && b.shape != Body::Shape::kPlane});
+    }
+    for (const Body& m : built_.markers) outcome->markers.push_back(BodyState{m.name, m.pose, m.size, m.color, false});
+    const Eigen::VectorXd q = rollout.final_q.size() == scene.robot().dofs() ? rollout.final_q : scene.q();
+    outcome->gripper = scene.WorldPoseAt(kGripper, q.data()).p;
+    for (std::size_t i = 0; i < plan.actions.size(); ++i) {
+      if (plan.Feasible(i)) continue;
+      if (outcome->infeasible_actions.empty()) {
+        const SolveStatus s = i < plan.statuses.size() ? plan.statuses[i] : SolveStatus::kNotSet;
+        outcome->infeasible = "action " + std::to_string(i) + " ('" + plan.actions[i].name + "') " +
+                              (s == SolveStatus::kNotSet ? std::string("was not attempted")
+                                                         : "has no feasible motion (" + std::string(ToString(s)) + ")");
+      }
+      outcome->infeasible_actions.push_back(static_cast<int>(i));
+    }
+    return outcome;
+  }
+
+ public:
+  /// The top camera's picture: where every body started (outline) and ended (filled), the markers,
+  /// the robot's base and where the gripper ended.
+  bool Render(const Scene& scene, const Outcome& result, const std::filesystem::path& png) const override {
+    const auto* pushed = dynamic_cast<const PushOutcome*>(&result);
+    if (pushed == nullptr) throw UsageError("push: Render was given another environment's outcome");
+    const CameraModel& camera = scene.camera(kCamera);
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, camera.width, camera.height);
+    cairo_t* cr = cairo_create(surface);
+    cairo_set_source_rgb(cr, 0.80, 0.74, 0.66);  // the table
+    cairo_paint(cr);
+    auto top_face = [&](const Pose& pose, const Eigen::Vector3d& size) {
+      const double hx = size.x() / 2, hy = size.y() / 2, hz = size.z() / 2;
+      const Eigen::Vector3d corners[4] = {{-hx, -hy, hz}, {hx, -hy, hz}, {hx, hy, hz}, {-hx, hy, hz}};
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d px = camera.Project(pose * corners[k]);
+        if (k == 0) {
+          cairo_move_to(cr, px.x(), px.y());
+        } else {
+          cairo_line_to(cr, px.x(), px.y());
+        }
+      }
+      cairo_close_path(cr);
+    };
+    // The robot's base.
+    const Eigen::Vector2d base = camera.Project(scene.base().p);
+    cairo_arc(cr, base.x(), base.y(), 0.08 * camera.fx / (camera.pose.p.z() - scene.base().p.z()), 0, 2 * M_PI);
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    cairo_fill(cr);
+    // Where the bodies started: dashed outlines.
+    const double dash[] = {4, 3};
+    cairo_set_line_width(cr, 1.5);
+    for (const Body& b : scene.bodies()) {
+      if (b.shape != Body::Shape::kBox) continue;
+      top_face(b.pose, b.size);
+      cairo_set_source_rgb(cr, b.color.x() * 0.6, b.color.y() * 0.6, b.color.z() * 0.6);
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, nullptr, 0, 0);
+    for (const BodyState& m : pushed->markers) {
+      top_face(m.pose, m.size);
+      cairo_set_source_rgb(cr, m.color.x(), m.color.y(), m.color.z());
+      cairo_set_line_width(cr, 3);
+      cairo_stroke(cr);
+    }
+    // Where they ended.
+    for (const BodyState& b : pushed->bodies) {
+      if (b.size.isZero()) continue;
+      top_face(b.pose, b.size);
+      cairo_set_source_rgb(cr, b.color.x(), b.color.y(), b.color.z());
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      cairo_set_line_width(cr, 1);
+      cairo_stroke(cr);
+    }
+    const Eigen::Vector2d g = camera.Project(pushed->gripper);
+    if (g.allFinite()) {
+      cairo_arc(cr, g.x(), g.y(), 5, 0, 2 * M_PI);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_fill(cr);
+    }
+    cairo_destroy(cr);
+    const cairo_status_t rc = cairo_surface_write_to_png(surface, png.c_str());
+    cairo_surface_destroy(surface);
+    if (rc != CAIRO_STATUS_SUCCESS) throw Error("cannot write " + png.string() + ": " + cairo_status_to_string(rc));
+    return true;
+  }
+
+ private:
+  std::vector<Body> BodiesAndMarkers(const Scene& scene) const {
+    std::vector<Body> all = scene.bodies();
+    all.insert(all.end(), built_.markers.begin(), built_.markers.end());
+    return all;
+  }
+
+  PushScene built_;
+  PushSkillOptions skill_;
+  std::vector<Body> obstacles_;
+};
+
+}  // namespace
+}  // namespace mops::push
+
+MOPS_PLUGIN(mops::Environment, "push", "A Panda pushing blocks on a table (circle, line, around a wall)",
+            mops::push::PushEnvironment, mops::push::PushOptions)

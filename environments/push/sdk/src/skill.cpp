@@ -1,0 +1,62 @@
+#include "mops/push/skill.hpp"
+
+#include <cmath>
+
+#include "mops/error.hpp"
+#include "mops/push/scene.hpp"
+
+namespace mops::push {
+
+TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2d& end,
+                              std::shared_ptr<const RobotModel> robot, const Pose& base, const Eigen::VectorXd& q_start,
+                              const std::vector<Body>& obstacles, const PushSkillOptions& o) {
+  const Eigen::Vector2d d = end - start;
+  if (!(d.norm() > 1e-6)) throw UsageError("the start and the end of a push are the same point: a push needs a direction");
+  const int spp = o.phase_steps;
+  const int steps = 2 * spp;
+  TrajectoryProblem p(robot, base, q_start, steps, o.phase_seconds / spp);
+  const int tcp = robot->LinkIndex(kGripper);
+  const int hand = robot->LinkIndex("panda_hand");
+  const auto tip = features::Position(robot, base, tcp, Eigen::Vector3d::Zero());
+  const auto height = features::PointPlaneDistance(robot, base, tcp, Eigen::Vector3d::Zero(),
+                                                   Eigen::Vector3d(0, 0, kTableTop), Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d S(start.x(), start.y(), kTableTop + o.push_height);
+  const Eigen::Vector3d E(end.x(), end.y(), kTableTop + o.push_height);
+  const Eigen::Vector3d delta = (E - S).normalized();
+  p.AddCost("smooth", features::Acceleration(p.dofs()), 0, steps - 1, o.smooth_weight);
+  p.AddCost("velocity", features::Velocity(p.dofs()), 0, steps - 1, o.velocity_weight);
+  p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, steps - 1);
+  p.AddCost("down", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()), 0,
+            steps - 1, o.down_weight, Eigen::VectorXd::Ones(1));
+  p.AddIneq("table_clearance", height, 0, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.table_clearance));
+  // Static obstacles (the wall): every collision shape of the hand and fingers keeps clear.
+  for (const Body& obstacle : obstacles) {
+    for (int link = 0; link < static_cast<int>(robot->links().size()); ++link) {
+      const std::string& name = robot->links()[link].name;
+      const bool hand_part = link == hand || name.find("finger") != std::string::npos;
+      if (!hand_part) continue;
+      for (std::size_t s = 0; s < robot->links()[link].collisions.size(); ++s) {
+        if (robot->links()[link].collisions[s].type == CollisionShape::Type::kBox) continue;
+        p.AddIneq(obstacle.name + "_clearance", features::ShapeBodyDistance(robot, base, link, static_cast<int>(s), obstacle), 0,
+                  steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.obstacle_clearance));
+      }
+    }
+  }
+  if (o.approach == Approach::kLifted) {
+    const int lift_first = static_cast<int>(std::lround(0.3 * spp)), lift_last = static_cast<int>(std::lround(0.6 * spp)) - 1;
+    const int descend_first = static_cast<int>(std::lround(0.75 * spp));
+    if (lift_last >= lift_first) {
+      p.AddIneq("lifted", height, lift_first, lift_last, -1.0, Eigen::VectorXd::Constant(1, o.lift_height));
+    }
+    Eigen::MatrixXd xy = Eigen::MatrixXd::Zero(2, 3);
+    xy(0, 0) = xy(1, 1) = 1;
+    if (descend_first < spp - 1) p.Add(Objective{"descend", tip, ObjectiveType::kEq, descend_first, spp - 2, o.precision, S, xy});
+  }
+  p.AddEq("push_start", tip, spp - 1, spp - 1, o.precision, S);
+  p.Add(Objective{"on_line", tip, ObjectiveType::kEq, spp, steps - 1, o.precision, S,
+                  Eigen::Matrix3d::Identity() - delta * delta.transpose()});
+  p.AddEq("push_end", tip, steps - 1, steps - 1, o.precision, E);
+  return p;
+}
+
+}  // namespace mops::push
