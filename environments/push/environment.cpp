@@ -23,13 +23,17 @@ namespace {
 struct PushOptions {
   SceneKind scene = SceneKind::kBlocks;
   bool reference_compat = false;
-  int phase_steps = 16;
-  double phase_seconds = 1.0;
+  int approach_steps = 16;
+  int push_steps = 16;
+  double dt = 0.0625;
+
   double push_height = 0.035;
-  double lift_height = 0.12;
+  double lift_height = 0.15;
   Approach approach = Approach::kLifted;
   double smooth_weight = 0.1;
   double down_weight = 1.0;
+  double broadside_weight = 0;
+  double velocity_fraction = 0.8;
 
   static void Declare(OptionsDeclaration<PushOptions>& d) {
     d.Add("scene", &PushOptions::scene, {{"blocks", SceneKind::kBlocks}, {"wall", SceneKind::kWall}},
@@ -37,9 +41,10 @@ struct PushOptions {
     d.Add("reference_compat", &PushOptions::reference_compat,
           "The reference's execution: blocks dropped from z 0.7, push at table + 5 cm, direct approach, 32 steps "
           "per phase (pair it with configs/simulator/mujoco_reference.yaml).");
-    d.Add("phase_steps", &PushOptions::phase_steps, "Steps of each phase of a push (approach, push).").InRange(4, 200);
-    d.Add("phase_seconds", &PushOptions::phase_seconds,
-          "Duration of each phase (s): a 0.3 m push at 1 s takes 0.3 m/s.")
+    d.Add("approach_steps", &PushOptions::approach_steps, "Steps of a push's approach phase.").InRange(4, 400);
+    d.Add("push_steps", &PushOptions::push_steps, "Steps of a push's push phase.").InRange(2, 400);
+    d.Add("dt", &PushOptions::dt,
+          "Seconds between steps: the plan is executed at this pace (16 push steps of 0.0625 s push 0.3 m at 0.3 m/s).")
         .Above(0);
     d.Add("push_height", &PushOptions::push_height,
           "Height of the fingertips' centre above the table top while pushing (m; the reference's 0.05 tips the "
@@ -51,6 +56,13 @@ struct PushOptions {
           "can sweep through blocks).");
     d.Add("smooth_weight", &PushOptions::smooth_weight, "Weight of the acceleration cost.").AtLeast(0);
     d.Add("down_weight", &PushOptions::down_weight, "Weight of keeping the hand pointing down.").AtLeast(0);
+    d.Add("broadside_weight", &PushOptions::broadside_weight,
+          "Weight of the hand facing the push (its finger axis across the push direction, so that the palm does not "
+          "reach over a tall block); off by default: with the speed limits it often leaves the push infeasible.")
+        .AtLeast(0);
+    d.Add("velocity_fraction", &PushOptions::velocity_fraction,
+          "Planned joint speeds stay below this share of the Panda's limits (0: unlimited).")
+        .InRange(0, 1);
   }
 };
 
@@ -74,17 +86,21 @@ CameraModel TopCamera() {
 class PushEnvironment final : public Environment {
  public:
   explicit PushEnvironment(const PushOptions& o) : built_(BuildScene(o.scene, o.reference_compat)) {
-    skill_.phase_steps = o.phase_steps;
-    skill_.phase_seconds = o.phase_seconds;
+    skill_.approach_steps = o.approach_steps;
+    skill_.push_steps = o.push_steps;
+    skill_.dt = o.dt;
     skill_.push_height = o.push_height;
     skill_.lift_height = o.lift_height;
     skill_.approach = o.approach;
     skill_.smooth_weight = o.smooth_weight;
     skill_.down_weight = o.down_weight;
+    skill_.broadside_weight = o.broadside_weight;
+    skill_.velocity_fraction = o.velocity_fraction;
     if (o.reference_compat) {
       skill_.push_height = 0.05;
       skill_.approach = Approach::kDirect;
-      skill_.phase_steps = 32;
+      skill_.approach_steps = skill_.push_steps = 32;  // 2 phases x 32 steps, 2 s in all
+      skill_.dt = 1.0 / 32;
     }
     built_.scene.AddCamera(TopCamera());
     for (const Body& b : built_.scene.bodies()) {

@@ -25,6 +25,8 @@ struct ProgramRun {
   std::string task;
   std::string solver = "aula";
   std::string simulator = "kinematic";
+  // Each plugin's options, as an inline YAML map (e.g. --environment-options "{scene: wall}").
+  std::string environment_options, task_options, solver_options, simulator_options;
   std::string program;
   ParameterSource parameters = ParameterSource::kInitialGuess;
   std::string state_file;
@@ -97,7 +99,20 @@ void FlattenJson(const nlohmann::ordered_json& j, std::vector<double>* out) {
   }
 }
 
+// An --<kind>-options value as a node (null when not given). Throws ConfigError naming the flag.
+std::optional<ConfigNode> InlineOptions(const std::string& text, const std::string& flag) {
+  if (text.empty()) return std::nullopt;
+  ConfigNode node = ParseYaml(text, flag);
+  if (!node.IsMap()) throw ConfigError(SourceLocation{flag, 1, 1}, "options must be a map, e.g. \"{key: value}\"");
+  return node;
+}
+
 int Run(const GlobalFlags& flags, const ProgramRun& r) {
+  const std::optional<ConfigNode> environment_options = InlineOptions(r.environment_options, "--environment-options");
+  const std::optional<ConfigNode> task_options = InlineOptions(r.task_options, "--task-options");
+  const std::optional<ConfigNode> solver_options = InlineOptions(r.solver_options, "--solver-options");
+  const std::optional<ConfigNode> simulator_options = InlineOptions(r.simulator_options, "--simulator-options");
+  auto pointer = [](const std::optional<ConfigNode>& n) { return n ? &*n : nullptr; };
   const std::string text = ReadFile(r.program);
   std::optional<std::string> code = ExtractCode(text);
   if (!code) {
@@ -121,7 +136,7 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
     std::vector<std::filesystem::path> dirs;
     for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
     registry = PluginRegistry::Scan(dirs);
-    environment = registry->Create<Environment>(r.environment, nullptr, OptionsContext{});
+    environment = registry->Create<Environment>(r.environment, pointer(environment_options), OptionsContext{});
     spec.state = environment->ProgramStateOf(environment->InitialScene());
     spec.skills = environment->SkillNames();
     if (!r.task.empty()) {
@@ -130,7 +145,7 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
         std::cerr << "error: task '" << r.task << "' belongs to environment '" << entry.info->environment << "'\n";
         return 2;
       }
-      task = registry->Create<Task>(r.task, nullptr, OptionsContext{});
+      task = registry->Create<Task>(r.task, pointer(task_options), OptionsContext{});
     }
   }
   spec.limits.cpu_seconds = r.cpu_seconds;
@@ -192,8 +207,8 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
     std::cout << ")\n";
   }
   if (environment && task) {
-    auto solver = registry->Create<TrajectorySolver>(r.solver, nullptr, OptionsContext{});
-    auto simulator = registry->Create<Simulator>(r.simulator, nullptr, OptionsContext{});
+    auto solver = registry->Create<TrajectorySolver>(r.solver, pointer(solver_options), OptionsContext{});
+    auto simulator = registry->Create<Simulator>(r.simulator, pointer(simulator_options), OptionsContext{});
     const PlanEvaluation e = EvaluatePlan(PlanPipeline{*environment, *solver, *simulator, *task}, plan.actions,
                                           environment->InitialScene(), 1e10);
     std::cout << "cost: " << Num(e.cost.total) << " (target " << Num(task->SuccessTarget()) << ")";
@@ -218,7 +233,13 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
                   "Environment plugin: the program gets its state and skills (instead of --state/--skills)");
   run->add_option("--task", options.task, "Task plugin of that environment: the plan is executed and scored");
   run->add_option("--solver", options.solver, "Solver plugin used with --task")->capture_default_str();
-  run->add_option("--simulator", options.simulator, "Simulator plugin used with --task")->capture_default_str();
+  run->add_option("--simulator", options.simulator, "Simulator plugin used with --task (pushing: mujoco)")
+      ->capture_default_str();
+  run->add_option("--environment-options", options.environment_options,
+                  "The environment's options as an inline YAML map, e.g. \"{scene: wall}\"");
+  run->add_option("--task-options", options.task_options, "The task's options as an inline YAML map");
+  run->add_option("--solver-options", options.solver_options, "The solver's options as an inline YAML map");
+  run->add_option("--simulator-options", options.simulator_options, "The simulator's options as an inline YAML map");
   // The program's parameters, as each method reads them (by the method's name, or by what it reads).
   const std::map<std::string, ParameterSource> sources = {
       {"initial_guess", ParameterSource::kInitialGuess}, {"domain", ParameterSource::kDomain},

@@ -12,9 +12,9 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
                               const std::vector<Body>& obstacles, const PushSkillOptions& o) {
   const Eigen::Vector2d d = end - start;
   if (!(d.norm() > 1e-6)) throw UsageError("the start and the end of a push are the same point: a push needs a direction");
-  const int spp = o.phase_steps;
-  const int steps = 2 * spp;
-  TrajectoryProblem p(robot, base, q_start, steps, o.phase_seconds / spp);
+  const int spp = o.approach_steps;  // the approach is steps [0, spp), the push [spp, steps)
+  const int steps = o.approach_steps + o.push_steps;
+  TrajectoryProblem p(robot, base, q_start, steps, o.dt);
   const int tcp = robot->LinkIndex(kGripper);
   const int hand = robot->LinkIndex("panda_hand");
   const auto tip = features::Position(robot, base, tcp, Eigen::Vector3d::Zero());
@@ -26,8 +26,23 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
   p.AddCost("smooth", features::Acceleration(p.dofs()), 0, steps - 1, o.smooth_weight);
   p.AddCost("velocity", features::Velocity(p.dofs()), 0, steps - 1, o.velocity_weight);
   p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, steps - 1);
+  // Joint speeds within the robot's limits, so that the servoed arm can follow the plan.
+  Eigen::VectorXd vmax(p.dofs());
+  for (int k = 0; k < p.dofs(); ++k) vmax[k] = o.velocity_fraction * robot->DofJoint(k).max_velocity;
+  if (o.velocity_fraction > 0) {
+    p.AddIneq("max_velocity", features::Velocity(p.dofs()), 0, steps - 1, 1.0, vmax);
+    p.AddIneq("min_velocity", features::Velocity(p.dofs()), 0, steps - 1, -1.0, -vmax);
+  }
   p.AddCost("down", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()), 0,
             steps - 1, o.down_weight, Eigen::VectorXd::Ones(1));
+  // The hand faces the push: its finger axis (y, along which the palm is widest) across the push,
+  // so the palm does not reach over the block it pushes (a cost: near the edge of the workspace it
+  // yields, as the hand's pointing down does).
+  const int descend = o.approach == Approach::kLifted ? static_cast<int>(std::lround(0.75 * spp)) : spp - 1;
+  if (o.broadside_weight > 0) {
+    p.AddCost("broadside", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitY(), delta), descend,
+              steps - 1, o.broadside_weight);
+  }
   p.AddIneq("table_clearance", height, 0, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.table_clearance));
   // Static obstacles (the wall): every collision shape of the hand and fingers keeps clear.
   for (const Body& obstacle : obstacles) {
@@ -43,8 +58,9 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
     }
   }
   if (o.approach == Approach::kLifted) {
-    const int lift_first = static_cast<int>(std::lround(0.3 * spp)), lift_last = static_cast<int>(std::lround(0.6 * spp)) - 1;
+    // Up over the blocks until the last quarter of the approach, then straight down onto S.
     const int descend_first = static_cast<int>(std::lround(0.75 * spp));
+    const int lift_first = static_cast<int>(std::lround(0.3 * spp)), lift_last = descend_first - 1;
     if (lift_last >= lift_first) {
       p.AddIneq("lifted", height, lift_first, lift_last, -1.0, Eigen::VectorXd::Constant(1, o.lift_height));
     }

@@ -20,17 +20,20 @@ enum class Approach {
 };
 
 struct PushSkillOptions {
-  int phase_steps = 16;         ///< steps per phase (approach, push)
-  double phase_seconds = 1.0;   ///< duration of each phase
+  int approach_steps = 16;      ///< steps of the approach phase
+  int push_steps = 16;          ///< steps of the push phase
+  double dt = 0.0625;           ///< seconds between steps
   double push_height = 0.035;   ///< the fingertips' centre above the table top during the push (m)
-  double lift_height = 0.12;    ///< kLifted: the fingertips' centre above the table top mid-approach (m)
+  double lift_height = 0.15;    ///< kLifted: the fingertips' centre above the table top mid-approach (m)
   double table_clearance = 0.015;  ///< the fingertips' centre stays this far above the table top (m)
   double obstacle_clearance = 0.01;  ///< the hand's shapes stay this far from static obstacles (m)
   Approach approach = Approach::kLifted;
   double smooth_weight = 0.1;   ///< acceleration cost
   double velocity_weight = 0.1; ///< velocity cost
   double down_weight = 1.0;     ///< cost of the hand's axis leaning away from straight down
+  double broadside_weight = 0;    ///< cost of the hand's finger axis not lying across the push (from the descent on)
   double precision = 10;        ///< scale of the position equalities
+  double velocity_fraction = 0.8;  ///< joint speeds stay below this share of the robot's limits (0: no limit)
 };
 
 /// The problem of one push from S to E (world xy) from `q_start`. `obstacles` are static bodies to

@@ -1,0 +1,4 @@
+description: The pushing domain, the red block, the wall and the target (wall task)
+plugin: push
+options:
+  scene: wall

@@ -1,0 +1,21 @@
+# MOPS on the push_line task, offline: the LLM is replayed from a transcript shipped with the
+# project, CMA-ES (sigma0 0.05, as the paper on pushing) tunes the program's parameters over 1500
+# evaluations per attempt, aula solves every push, MuJoCo plays it with the blocks in contact, and
+# the task scores where they went.
+description: MOPS pushes (push_line, replayed LLM)
+seed: 1
+defaults:
+  method: mops
+  optimizer: cmaes_push
+  solver: aula
+  simulator: mujoco
+  environment: push
+llm:
+  plugin: replay
+  options:
+    transcript: ../../assets/transcripts/push_line_mops.yaml
+method:
+  options:
+    budget: 1500
+task:
+  plugin: push_line
