@@ -1,4 +1,2 @@
 description: The pushing domain, the red block, the wall and the target (wall task)
-plugin: push
-options:
-  scene: wall
+plugin: push_wall

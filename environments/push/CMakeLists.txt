@@ -13,6 +13,10 @@ install(DIRECTORY sdk/include/mops/push/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 mops_add_plugin(mops_environment_push SOURCES environment.cpp LIBRARIES mops::push PkgConfig::CAIRO)
 target_compile_definitions(mops_environment_push PRIVATE MOPS_PUSH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
+# push_wall: the same environment with the wall scene by default (the push_wall task's environment).
+mops_add_plugin(mops_environment_push_wall SOURCES environment.cpp LIBRARIES mops::push PkgConfig::CAIRO)
+target_compile_definitions(mops_environment_push_wall PRIVATE MOPS_PUSH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts"
+                                                              MOPS_PUSH_WALL)
 install(DIRECTORY prompts/ DESTINATION "${CMAKE_INSTALL_DATADIR}/mops/prompts/push")
 
 foreach(task circle line wall)

@@ -20,8 +20,14 @@
 namespace mops::push {
 namespace {
 
+#ifdef MOPS_PUSH_WALL
+constexpr SceneKind kDefaultScene = SceneKind::kWall;
+#else
+constexpr SceneKind kDefaultScene = SceneKind::kBlocks;
+#endif
+
 struct PushOptions {
-  SceneKind scene = SceneKind::kBlocks;
+  SceneKind scene = kDefaultScene;
   bool reference_compat = false;
   int approach_steps = 16;
   int push_steps = 16;
@@ -31,8 +37,10 @@ struct PushOptions {
   double lift_height = 0.15;
   Approach approach = Approach::kLifted;
   double smooth_weight = 0.1;
+  double velocity_weight = 0.1;
   double down_weight = 1.0;
   double broadside_weight = 0;
+  double down_tolerance = 0;
   double velocity_fraction = 0.8;
 
   static void Declare(OptionsDeclaration<PushOptions>& d) {
@@ -55,7 +63,12 @@ struct PushOptions {
           "lifted: over the blocks, then down onto the start; direct: straight to the start (the reference's, which "
           "can sweep through blocks).");
     d.Add("smooth_weight", &PushOptions::smooth_weight, "Weight of the acceleration cost.").AtLeast(0);
+    d.Add("velocity_weight", &PushOptions::velocity_weight, "Weight of the velocity cost.").AtLeast(0);
     d.Add("down_weight", &PushOptions::down_weight, "Weight of keeping the hand pointing down.").AtLeast(0);
+    d.Add("down_tolerance", &PushOptions::down_tolerance,
+          "From the descent on, the hand points down within this cosine (0.94: 20 degrees), so its palm stays above "
+          "the blocks; 0 (default): only the down cost (aula often stalls with it from the start's guess).")
+        .InRange(0, 1);
     d.Add("broadside_weight", &PushOptions::broadside_weight,
           "Weight of the hand facing the push (its finger axis across the push direction, so that the palm does not "
           "reach over a tall block); off by default: with the speed limits it often leaves the push infeasible.")
@@ -93,8 +106,10 @@ class PushEnvironment final : public Environment {
     skill_.lift_height = o.lift_height;
     skill_.approach = o.approach;
     skill_.smooth_weight = o.smooth_weight;
+    skill_.velocity_weight = o.velocity_weight;
     skill_.down_weight = o.down_weight;
     skill_.broadside_weight = o.broadside_weight;
+    skill_.down_tolerance = o.down_tolerance;
     skill_.velocity_fraction = o.velocity_fraction;
     if (o.reference_compat) {
       skill_.push_height = 0.05;
@@ -277,5 +292,11 @@ class PushEnvironment final : public Environment {
 }  // namespace
 }  // namespace mops::push
 
-MOPS_PLUGIN(mops::Environment, "push", "A Panda pushing blocks on a table (circle, line, around a wall)",
+#ifdef MOPS_PUSH_WALL
+// The same environment with the wall scene by default: the environment of the push_wall task.
+MOPS_PLUGIN(mops::Environment, "push_wall", "A Panda pushing a block around a wall onto a target (scene: wall)",
             mops::push::PushEnvironment, mops::push::PushOptions)
+#else
+MOPS_PLUGIN(mops::Environment, "push", "A Panda pushing blocks on a table (six blocks; scene: wall for the wall)",
+            mops::push::PushEnvironment, mops::push::PushOptions)
+#endif

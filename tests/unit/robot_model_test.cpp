@@ -46,8 +46,16 @@ TEST(RobotModel, ReadsThePanda) {
   EXPECT_DOUBLE_EQ(m.UpperLimits()[5], 3.7525);
   EXPECT_DOUBLE_EQ(m.DofJoint(4).max_velocity, 2.61);
   const RobotLink& hand = m.links()[m.LinkIndex("panda_hand")];
-  ASSERT_EQ(hand.collisions.size(), 1u);
+  ASSERT_EQ(hand.collisions.size(), 2u);  // the housing and the closed fingers
   EXPECT_EQ(hand.collisions[0].type, CollisionShape::Type::kCapsule);
+  EXPECT_EQ(hand.collisions[1].type, CollisionShape::Type::kCapsule);
+  // Inertials and torque limits for the dynamic simulators.
+  EXPECT_DOUBLE_EQ(m.links()[m.LinkIndex("panda_link4")].inertial.mass, 3.587895);
+  EXPECT_DOUBLE_EQ(m.links()[m.LinkIndex("panda_link4")].inertial.origin.p.y(), 0.104419);
+  EXPECT_DOUBLE_EQ(m.links()[m.LinkIndex("panda_link1")].inertial.inertia(0, 2), 6.772e-3);
+  EXPECT_EQ(m.links()[m.LinkIndex("panda_tcp")].inertial.mass, 0);
+  EXPECT_DOUBLE_EQ(m.DofJoint(0).effort, 87);
+  EXPECT_DOUBLE_EQ(m.DofJoint(6).effort, 12);
   EXPECT_THROW(m.LinkIndex("panda_hnad"), ConfigError);
 }
 

@@ -40,8 +40,8 @@ class WallTask final : public OutcomeTask {
     const BodyState* target = outcome.Find(kTarget);
     const BodyState* wall = outcome.Find("wall");
     if (block == nullptr || target == nullptr || wall == nullptr) {
-      throw Error("push_wall needs the wall scene (big_red_block, target_pose, wall): set the push environment's "
-                  "option scene: wall (configs/environment/push_wall.yaml)");
+      throw Error("push_wall needs the wall scene (big_red_block, target_pose, wall): use the push_wall environment "
+                  "(or the push environment's option scene: wall)");
     }
     WallState s;
     s.block = block->pose.p;
@@ -59,5 +59,5 @@ class WallTask final : public OutcomeTask {
 }  // namespace
 }  // namespace mops::push
 
-MOPS_TASK_PLUGIN("push", "push_wall", "The red block around the wall onto the target (the paper's eq. 5-9)",
+MOPS_TASK_PLUGIN("push_wall", "push_wall", "The red block around the wall onto the target (the paper's eq. 5-9)",
                  mops::push::WallTask, mops::push::WallOptions)

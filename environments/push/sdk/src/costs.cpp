@@ -39,12 +39,13 @@ CostReport LineCost(const std::vector<Eigen::Vector2d>& p, LineFit fit) {
   Eigen::Vector2d origin = c, direction;
   std::vector<double> residual;
   if (fit == LineFit::kOls) {  // y = m x + b, vertical residuals
-    double sxx = 0, sxy = 0;
+    double sxx = 0, sxy = 0, syy = 0;
     for (const auto& x : p) {
       sxx += (x.x() - c.x()) * (x.x() - c.x());
       sxy += (x.x() - c.x()) * (x.y() - c.y());
+      syy += (x.y() - c.y()) * (x.y() - c.y());
     }
-    if (sxx <= 0) throw Error("the line cost (reference fit y = m x + b) is undefined for blocks on a vertical line");
+    if (sxx <= 1e-12 * syy || sxx == 0) throw Error("the line cost (reference fit y = m x + b) is undefined for blocks on a vertical line");
     const double m = sxy / sxx, b = c.y() - m * c.x();
     for (const auto& x : p) residual.push_back(x.y() - (m * x.x() + b));
     origin = {0, b};

@@ -47,7 +47,7 @@ Body Box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vect
 
 double Round2(double v) {
   const double r = std::nearbyint(v * 100) / 100;  // half to even, as numpy.round
-  return r == 0 ? std::copysign(0.0, v) : r;
+  return r == 0 ? 0.0 : r;  // identity rotations print 0.0, not -0.0
 }
 
 }  // namespace

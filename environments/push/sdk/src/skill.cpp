@@ -39,6 +39,12 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
   // so the palm does not reach over the block it pushes (a cost: near the edge of the workspace it
   // yields, as the hand's pointing down does).
   const int descend = o.approach == Approach::kLifted ? static_cast<int>(std::lround(0.75 * spp)) : spp - 1;
+  // From the descent on the hand points down within `down_tolerance` (a cosine), so that the palm
+  // stays above the blocks the fingers push; before it, the cost alone keeps it near.
+  if (o.down_tolerance > 0) {
+    p.AddIneq("pointing_down", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()),
+              descend, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.down_tolerance));
+  }
   if (o.broadside_weight > 0) {
     p.AddCost("broadside", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitY(), delta), descend,
               steps - 1, o.broadside_weight);

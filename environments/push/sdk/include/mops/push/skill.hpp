@@ -31,6 +31,7 @@ struct PushSkillOptions {
   double smooth_weight = 0.1;   ///< acceleration cost
   double velocity_weight = 0.1; ///< velocity cost
   double down_weight = 1.0;     ///< cost of the hand's axis leaning away from straight down
+  double down_tolerance = 0;     ///< cos of the hand's tilt from straight down, at least, from the descent on (0: off)
   double broadside_weight = 0;    ///< cost of the hand's finger axis not lying across the push (from the descent on)
   double precision = 10;        ///< scale of the position equalities
   double velocity_fraction = 0.8;  ///< joint speeds stay below this share of the robot's limits (0: no limit)

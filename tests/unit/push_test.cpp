@@ -1,0 +1,373 @@
+// The pushing domain through the real plugins: the push environment, aula, the mujoco simulator
+// and the three tasks. Costs against hand computations, the state text against the reference's
+// printed values, and the physical facts the simulator must get right.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "mops/plan_evaluation.hpp"
+#include "mops/prompt.hpp"
+#include "mops/push/costs.hpp"
+#include "mops/push/outcome.hpp"
+#include "mops/push/scene.hpp"
+#include "mops/push/task.hpp"
+#include "test_support.hpp"
+
+namespace mops {
+namespace {
+
+using testing::BuiltinRegistry;
+
+template <class I>
+PluginPtr<I> Make(const std::string& name, const std::string& yaml = "{}") {
+  const ConfigNode options = ParseYaml(yaml, "test");
+  return BuiltinRegistry().Create<I>(name, &options, OptionsContext{});
+}
+
+std::vector<Eigen::Vector2d> ReferenceBlocks() {
+  return {{0.026043, 0.117022}, {-0.045289, 0.456866}, {-0.297169, 0.022941},
+          {0.102449, 0.445512}, {-0.217976, 0.295056}, {0.234793, 0.075521}};
+}
+
+double Yaw(const Pose& p) { return std::atan2(p.R(1, 0), p.R(0, 0)); }
+
+TEST(PushCosts, UntouchedScenesCostWhatTheReferenceSays) {
+  // §3.2: circle 39.45, line 298.96 (the reference's y = m x + b fit); recomputed with numpy:
+  // 39.453637993690734, 298.9599746897465, and 278.8415289432796 for the principal-direction fit.
+  EXPECT_NEAR(push::CircleCost(ReferenceBlocks()).total, 39.453637993690734, 1e-9);
+  EXPECT_NEAR(push::LineCost(ReferenceBlocks(), push::LineFit::kOls).total, 298.9599746897465, 1e-9);
+  EXPECT_NEAR(push::LineCost(ReferenceBlocks()).total, 278.8415289432796, 1e-9);
+}
+
+TEST(PushCosts, PerfectArrangementsCostNothingAndAVerticalLineIsALine) {
+  std::vector<Eigen::Vector2d> hexagon, vertical, horizontal;
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * std::numbers::pi / 3;
+    hexagon.emplace_back(0.1 + 0.2 * std::cos(a), 0.3 + 0.2 * std::sin(a));
+    vertical.emplace_back(0.05, 0.1 * k);
+    horizontal.emplace_back(0.07 * k, 0.2);
+  }
+  EXPECT_NEAR(push::CircleCost(hexagon).total, 0, 1e-12);
+  EXPECT_NEAR(push::LineCost(horizontal).total, 0, 1e-12);
+  EXPECT_NEAR(push::LineCost(horizontal, push::LineFit::kOls).total, 0, 1e-12);
+  EXPECT_NEAR(push::LineCost(vertical).total, 0, 1e-12);
+  EXPECT_THROW(push::LineCost(vertical, push::LineFit::kOls), Error);
+  // One block 1 cm off a line of six (numpy: 0.07936574547665305 with y = m x + b, 0.0793326866242703
+  // with the principal direction).
+  std::vector<Eigen::Vector2d> bent = horizontal;
+  bent[0].y() += 0.01;
+  EXPECT_NEAR(push::LineCost(bent, push::LineFit::kOls).total, 0.07936574547665305, 1e-12);
+  EXPECT_NEAR(push::LineCost(bent).total, 0.0793326866242703, 1e-12);
+}
+
+TEST(PushCosts, WallCostByHandAndTheReferencesMisplacedFour) {
+  push::WallState s;
+  s.block = {0.35, 0.12, 0.7};
+  s.target = {0.4, 0.1, 0.7};
+  s.gripper = {0.28, 0.11, 0.685};
+  s.wall = {0, 0.4, 0.8};
+  s.initial = {-0.3, 0.3, 0.7};
+  // numpy: 2 (4 |pb - pt|)^2 + 0.01 (-ln |pw - pb|_xy) + 0.01 (-ln |pb - p0|) + 0.7 (4 |pb - pg|)^2 - 0.2 |pw - pg|
+  EXPECT_NEAR(push::WallCost(s).total, 0.07944399668294441, 1e-12);
+  EXPECT_NEAR(push::WallCost(s, /*reference_compat=*/true).total, 3.4207539966829454, 1e-12);
+}
+
+TEST(PushScene, TheStateTextIsTheReferencesFacts) {
+  const push::PushScene blocks = push::BuildScene(push::SceneKind::kBlocks, /*reference_compat=*/true);
+  const std::string text = push::StateText(push::ProgramFrames(blocks.frames, blocks.scene.bodies()));
+  // §3.2's printed positions, sizes [sx, sy, sz, r] and colour bytes (numpy rounding: 0.075 -> 0.08).
+  for (const char* part :
+       {"PushState(frames=[Frame(name='block0', x_pos=0.03, y_pos=0.12, z_pos=0.7, x_rot=0.0, y_rot=0.0, z_rot=0.0, "
+        "size=[0.08, 0.07, 0.06, 0.0], color=[229, 229, 0])",
+        "Frame(name='block1', x_pos=-0.05, y_pos=0.46, z_pos=0.7", "size=[0.07, 0.08, 0.06, 0.0], color=[242, 229, 0]",
+        "Frame(name='block2', x_pos=-0.3, y_pos=0.02", "color=[255, 0, 0]", "Frame(name='block3', x_pos=0.1, y_pos=0.45",
+        "size=[0.05, 0.06, 0.05, 0.0], color=[0, 178, 51]", "Frame(name='block4', x_pos=-0.22, y_pos=0.3",
+        "size=[0.09, 0.06, 0.06, 0.0], color=[255, 204, 0]", "Frame(name='block5', x_pos=0.23, y_pos=0.08"}) {
+    EXPECT_NE(text.find(part), std::string::npos) << part << "\n" << text;
+  }
+  EXPECT_EQ(text.find("table"), std::string::npos) << "only the blocks are listed";
+  // Resting on the table (not compat): z is the table top plus half the height.
+  const push::PushScene resting = push::BuildScene(push::SceneKind::kBlocks, false);
+  EXPECT_DOUBLE_EQ(resting.scene.body("block3").pose.p.z(), 0.675);
+  // §3.3: the red block turned +90 degrees (1.57), the transparent target at 1.2 pi (-2.51), the wall.
+  const push::PushScene wall = push::BuildScene(push::SceneKind::kWall, false);
+  std::vector<Body> all = wall.scene.bodies();
+  all.insert(all.end(), wall.markers.begin(), wall.markers.end());
+  const std::string w = push::StateText(push::ProgramFrames(wall.frames, all));
+  for (const char* part : {"Frame(name='big_red_block', x_pos=-0.3, y_pos=0.3, z_pos=0.7, x_rot=0.0, y_rot=0.0, z_rot=1.57",
+                           "Frame(name='target_pose', x_pos=0.4, y_pos=0.1, z_pos=0.7, x_rot=0.0, y_rot=0.0, z_rot=-2.51",
+                           "color=[0, 255, 0, 25]", "Frame(name='wall', x_pos=0.0, y_pos=0.4, z_pos=0.8"}) {
+    EXPECT_NE(w.find(part), std::string::npos) << part << "\n" << w;
+  }
+}
+
+TEST(PushEnvironment, MalformedPushesAreNamed) {
+  auto env = Make<Environment>("push");
+  const Scene& scene = env->InitialScene();
+  CompileResult r = env->Compile({{"push_motion", {0.1, 0.2, 0.1, 0.2}}}, scene);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "action 0 ('push_motion'): the start and the end of a push are the same point: a push needs a direction");
+  r = env->Compile({{"push_motion", {0.1, 0.2, 0.3, 0.2}}, {"push_motion", {0.1, 0.2, 0.3}}}, scene);
+  EXPECT_EQ(r.error, "action 1 ('push_motion') needs 4 numbers [start_x, start_y, end_x, end_y], got 3");
+  r = env->Compile({{"push_motion", {0.1, std::string("x"), 0.3, 0.2}}}, scene);
+  EXPECT_EQ(r.error, "action 0 ('push_motion'): start_y is not a number");
+  r = env->Compile({{"pick", {std::string("block0"), std::monostate{}}}}, scene);
+  EXPECT_NE(r.error.find("action 0 ('pick') is not a skill"), std::string::npos) << r.error;
+}
+
+// A scene with the robot, the table and one block of the six (the others removed).
+Scene OneBlock(const std::string& name, Eigen::Vector2d xy = Eigen::Vector2d::Constant(NAN)) {
+  auto env = Make<Environment>("push");
+  Scene scene = env->InitialScene();
+  auto& bodies = scene.mutable_bodies();
+  bodies.erase(std::remove_if(bodies.begin(), bodies.end(), [&](const Body& b) { return b.name != "table" && b.name != name; }),
+               bodies.end());
+  if (xy.allFinite()) bodies.back().pose.p.head<2>() = xy;
+  return scene;
+}
+
+struct Pushed {
+  PlanEvaluation e;
+  const push::PushOutcome& outcome() const { return dynamic_cast<const push::PushOutcome&>(*e.outcome); }
+  const push::BodyState& body(const std::string& name) const { return *outcome().Find(name); }
+};
+
+// A task that scores where the first movable body ended (the physical tests read the outcome).
+class WhereItWent final : public push::OutcomeTask {
+ public:
+  WhereItWent() : OutcomeTask(1000) {}
+  std::string Goal() const override { return ""; }
+  double SuccessTarget() const override { return 0; }
+
+ protected:
+  void ScoreOutcome(const push::PushOutcome& outcome, CostReport* report) const override {
+    const std::vector<Eigen::Vector2d> p = outcome.MovableXy();
+    report->total = p.empty() ? 0 : p[0].x() + 10 * p[0].y();
+  }
+};
+
+Pushed Push(const Scene& scene, const std::vector<Action>& plan, const std::string& env_options = "{}",
+            const std::string& sim_options = "{}") {
+  auto env = Make<Environment>("push", env_options);
+  auto aula = Make<TrajectorySolver>("aula");
+  auto sim = Make<Simulator>("mujoco", sim_options);
+  WhereItWent task;
+  Pushed p;
+  p.e = EvaluatePlan(PlanPipeline{*env, *aula, *sim, task}, plan, scene, 1e10);
+  return p;
+}
+
+TEST(MujocoPush, ACentredPushCarriesTheBlockAlongTheLine) {
+  // What holds: the block goes with the hand, stays upright, ends near the line, and the servoed arm
+  // follows the plan. What does not (yet): it turns on the way (a point pusher is unstable, and the
+  // tilted hand's palm touches the block during the descent; see environments/push/README.md).
+  const Scene scene = OneBlock("block5", {0.1, 0.15});  // 6 x 6 cm, 40 g
+  const Pushed p = Push(scene, {{"push_motion", {0.1, 0.05, 0.1, 0.3}}});
+  ASSERT_TRUE(p.e.error.empty()) << p.e.error;
+  const push::BodyState& b = p.body("block5");
+  EXPECT_GT(b.pose.p.y() - 0.15, 0.08) << "the block went with the hand";
+  EXPECT_NEAR(b.pose.p.x(), 0.1, 0.06) << "near the line";
+  EXPECT_GT(b.pose.R(2, 2), 0.99) << "upright";
+  EXPECT_LT(p.e.rollout.max_tracking_error, 0.05) << "the servoed arm follows the plan";
+  const FrameTrace* tip = p.e.rollout.Trace("panda_tcp");
+  ASSERT_NE(tip, nullptr);
+  double deviation = 0;  // of the executed fingertips from the push line
+  for (std::size_t t = 16; t < tip->poses.size(); ++t) deviation = std::max(deviation, std::abs(tip->poses[t].p.x() - 0.1));
+  EXPECT_LT(deviation, 0.002);
+}
+
+TEST(MujocoPush, AnOffCentrePushTurnsTheBlockAwayFromTheContactSide) {
+  // Pushing along +y 12 mm right of the centre turns the block counter-clockwise (positive yaw), and
+  // the mirror push turns it the other way by about as much.
+  const Scene scene = OneBlock("block5", {0.1, 0.15});
+  const Pushed right = Push(scene, {{"push_motion", {0.112, 0.05, 0.112, 0.3}}});
+  const Pushed left = Push(scene, {{"push_motion", {0.088, 0.05, 0.088, 0.3}}});
+  ASSERT_TRUE(right.e.error.empty() && left.e.error.empty()) << right.e.error << left.e.error;
+  const double yr = Yaw(right.body("block5").pose) * 180 / std::numbers::pi;
+  const double yl = Yaw(left.body("block5").pose) * 180 / std::numbers::pi;
+  EXPECT_GT(yr, 10) << yr;
+  EXPECT_LT(yl, -10) << yl;
+}
+
+TEST(MujocoPush, APushThatMissesLeavesTheBlockExactlyWhereItWas) {
+  const Scene scene = OneBlock("block5", {0.1, 0.15});
+  const Pushed p = Push(scene, {{"push_motion", {-0.15, 0.05, -0.15, 0.3}}});
+  ASSERT_TRUE(p.e.error.empty()) << p.e.error;
+  const Pose& start = scene.body("block5").pose;
+  const Pose& end = p.body("block5").pose;
+  EXPECT_EQ(start.p, end.p) << "unreachable bodies are frozen, not simulated";
+  EXPECT_EQ(start.R, end.R);
+}
+
+// Largest depth of one box's corners inside another (0 when apart).
+double Penetration(const push::BodyState& a, const push::BodyState& b) {
+  double depth = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1 ? 0.5 : -0.5) * a.size.x(), (k & 2 ? 0.5 : -0.5) * a.size.y(),
+                                 (k & 4 ? 0.5 : -0.5) * a.size.z());
+    const Eigen::Vector3d in_b = b.pose.Inverse() * (a.pose * corner);
+    depth = std::max(depth, -PointBoxSignedDistance(in_b, b.size / 2, nullptr));
+  }
+  return depth;
+}
+
+TEST(MujocoPush, APushedBlockStopsAgainstAnotherWithoutPenetration) {
+  auto env = Make<Environment>("push");
+  Scene scene = env->InitialScene();
+  auto& bodies = scene.mutable_bodies();
+  bodies.erase(std::remove_if(bodies.begin(), bodies.end(),
+                              [](const Body& b) { return b.name != "table" && b.name != "block2" && b.name != "block5"; }),
+               bodies.end());
+  scene.mutable_bodies()[1].pose.p.head<2>() = Eigen::Vector2d(0.1, 0.15);  // block2 (20 g)
+  scene.mutable_bodies()[2].pose.p.head<2>() = Eigen::Vector2d(0.1, 0.28);  // block5 (40 g), 7 cm gap
+  // A fast push (0.45 m in 0.5 s: 0.9 m/s) drives block2 into block5: no tunnelling, no overlap.
+  const Pushed p = Push(scene, {{"push_motion", {0.1, 0.05, 0.1, 0.5}}}, "{push_steps: 8}");
+  ASSERT_TRUE(p.e.error.empty()) << p.e.error;
+  const push::BodyState& a = p.body("block2");
+  const push::BodyState& b = p.body("block5");
+  EXPECT_GT(b.pose.p.y(), 0.3) << "block5 was pushed on by block2";
+  EXPECT_LT(a.pose.p.y(), b.pose.p.y()) << "block2 did not pass through block5";
+  EXPECT_LT(Penetration(a, b), 0.001);
+  EXPECT_LT(Penetration(b, a), 0.001);
+}
+
+TEST(MujocoPush, ABlockOnTheTableHoldsUpToItsFrictionAngle) {
+  // Block-table friction is 0.55 (the reference's effective PhysX value): on the table tilted below
+  // atan(0.55) = 28.8 degrees a block stays, above it it slides.
+  auto slide = [](double degrees) {
+    Scene scene = OneBlock("block5");
+    Body& table = scene.mutable_bodies()[0];
+    Body& block = scene.mutable_bodies()[1];
+    const double a = degrees * std::numbers::pi / 180;
+    table.pose.R = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    block.pose.R = table.pose.R;
+    block.pose.p = table.pose.p + table.pose.R * Eigen::Vector3d(0.2, 0.3, 0.03);
+    Trajectory still;
+    still.steps = 20;
+    still.dofs = 7;
+    still.dt = 0.05;
+    for (int t = 0; t < still.steps; ++t) still.q.insert(still.q.end(), scene.q().data(), scene.q().data() + 7);
+    auto sim = Make<Simulator>("mujoco", "{settle_time: 0, freeze_unreachable: false}");
+    const Rollout r = sim->Simulate(scene, still, Observation{});
+    EXPECT_EQ(r.status, SimulationStatus::kOk) << r.message;
+    return (r.bodies[1].pose.p - block.pose.p).norm();
+  };
+  EXPECT_LT(slide(24), 0.003);
+  EXPECT_GT(slide(34), 0.05);
+}
+
+TEST(MujocoPush, ResultsAreIdenticalWhateverRunsAlongside) {
+  const Scene scene = OneBlock("block5", {0.1, 0.15});
+  const std::vector<Action> plan = {{"push_motion", {0.11, 0.05, 0.09, 0.3}}, {"push_motion", {0.3, 0.2, 0.05, 0.2}}};
+  const double alone = Push(scene, plan).e.cost.total;
+  double parallel[2] = {0, 0};
+  std::thread other([&] { parallel[1] = Push(scene, plan).e.cost.total; });
+  parallel[0] = Push(scene, plan).e.cost.total;
+  other.join();
+  EXPECT_EQ(alone, parallel[0]);
+  EXPECT_EQ(alone, parallel[1]);
+}
+
+// The authors' recorded programs (shared/reference/llm-outputs) run unchanged.
+std::string Recorded(const std::string& file) {
+  std::ifstream in(std::string(MOPS_SHARED_DIR) + "/reference/llm-outputs/" + file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return *ExtractCode(s.str());
+}
+
+TEST(PushPipeline, TheRecordedProgramsRunUnchanged) {
+  for (const auto& [file, task, actions] : std::vector<std::tuple<std::string, std::string, std::size_t>>{
+           {"mops_push_line.txt", "push_line", 6}, {"mops_push_circle.txt", "push_circle", 5}}) {
+    auto env = Make<Environment>("push");
+    ProgramSpec spec;
+    spec.code = Recorded(file);
+    spec.state = env->ProgramStateOf(env->InitialScene());
+    spec.skills = env->SkillNames();
+    Program::LoadResult loaded = Program::Load(spec);
+    ASSERT_FALSE(loaded.error) << file << ": " << loaded.error.message;
+    const ProgramParameters p = loaded.program->InitialGuess();
+    ASSERT_FALSE(p.error) << file << ": " << p.error.message;
+    const PlanResult plan = loaded.program->Plan(p.x0, ParamPassing::kPositional);
+    ASSERT_FALSE(plan.error) << file << ": " << plan.error.message;
+    // The circle program leaves out the last frame (it takes it for the table): block5 is never pushed.
+    EXPECT_EQ(plan.actions.size(), actions) << file;
+    auto aula = Make<TrajectorySolver>("aula");
+    auto sim = Make<Simulator>("mujoco");
+    auto t = Make<Task>(task);
+    const PlanEvaluation e = EvaluatePlan(PlanPipeline{*env, *aula, *sim, *t}, plan.actions, env->InitialScene(), 1e10);
+    EXPECT_TRUE(e.compile.ok) << e.compile.error;
+    EXPECT_TRUE(std::isfinite(e.cost.total));
+  }
+}
+
+TEST(PushPrompts, EveryExampleRunsAndEveryStyleAssembles) {
+  auto env = Make<Environment>("push");
+  const PromptTemplates t = PromptTemplates::Load(env->PromptDirectory());
+  EXPECT_EQ(t.Styles(), (std::vector<std::string>{"cap", "mops", "proc3s"}));
+  ProgramState state;  // the examples' scene: one green block
+  state.class_name = "PushState";
+  ProgramFrame f;
+  f.name = "green_block";
+  f.x_pos = 0.1;
+  f.y_pos = 0.25;
+  f.z_pos = 0.68;
+  f.size = {0.06, 0.06, 0.06, 0.0};
+  f.color = {0, 178, 51};
+  state.frames = {f};
+  for (const std::string& style : t.Styles()) {
+    const Conversation c = t.Initial(style, env->StateText(env->InitialScene()), "push the blocks");
+    EXPECT_NE(c[0].content.find("Action(\"push_motion\", [start_x, start_y, end_x, end_y])"), std::string::npos);
+    EXPECT_NE(c[0].content.find("z = 0.65"), std::string::npos) << "the table top as it is";
+    for (const auto& example : t.Examples(style)) {
+      ProgramSpec spec;
+      spec.code = *ExtractCode(example.assistant);
+      spec.state = state;
+      spec.skills = env->SkillNames();
+      Program::LoadResult r = Program::Load(spec);
+      ASSERT_FALSE(r.error) << style << ": " << r.error.message;
+      ProgramParameters p;
+      ParamPassing passing = ParamPassing::kNone;
+      if (style == "mops") {
+        p = r.program->InitialGuess();
+        passing = ParamPassing::kPositional;
+      } else if (style == "proc3s") {
+        p = r.program->Domain();
+        passing = ParamPassing::kKeyword;
+      }
+      ASSERT_FALSE(p.error) << style << ": " << p.error.message;
+      const PlanResult plan = r.program->Plan(p.x0, passing);
+      ASSERT_FALSE(plan.error) << style << ": " << plan.error.message;
+      ASSERT_EQ(plan.actions.size(), 1u) << style;
+      // The push runs from behind the block (0.1, 0.25) towards the goal (-0.1, 0.35).
+      const double sx = std::get<double>(plan.actions[0].params[0]), ex = std::get<double>(plan.actions[0].params[2]);
+      EXPECT_GT(sx, 0.1) << style;
+      EXPECT_LT(ex, -0.05) << style;
+      EXPECT_TRUE(env->Compile(plan.actions, env->InitialScene()).ok) << style;
+    }
+  }
+}
+
+TEST(PushPipeline, TasksBelongToThePushEnvironment) {
+  for (const char* task : {"push_circle", "push_line"}) {
+    EXPECT_EQ(BuiltinRegistry().Find(PluginKind::kTask, task).info->environment, "push");
+  }
+  EXPECT_EQ(BuiltinRegistry().Find(PluginKind::kTask, "push_wall").info->environment, "push_wall");
+  // The wall task names the scene it needs when given another.
+  auto env = Make<Environment>("push");
+  auto wall = Make<Task>("push_wall");
+  const auto outcome = env->Interpret(env->InitialScene(), PlanExecution{}, Rollout{});
+  try {
+    wall->Cost(*outcome);
+    FAIL() << "push_wall scored the blocks scene";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("push_wall environment"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mops
