@@ -5,7 +5,7 @@
 description: MOPS pushes (push_wall, replayed LLM)
 seed: 1
 defaults:
-  method: mops
+  method: mops_push
   optimizer: cmaes_push
   solver: aula
   simulator: mujoco
@@ -14,8 +14,5 @@ llm:
   plugin: replay
   options:
     transcript: ../../assets/transcripts/push_wall_mops.yaml
-method:
-  options:
-    budget: 1500
 task:
   plugin: push_wall

@@ -2,7 +2,7 @@
 description: PRoC3S samples pushes (push_wall, replayed LLM)
 seed: 1
 defaults:
-  method: proc3s
+  method: proc3s_push
   optimizer: random_search
   solver: aula
   simulator: mujoco
@@ -11,9 +11,6 @@ llm:
   plugin: replay
   options:
     transcript: ../../assets/transcripts/push_wall_proc3s.yaml
-method:
-  options:
-    budget: 1500
 task:
   plugin: push_wall
 optimizer:
