@@ -15,7 +15,7 @@ struct WallOptions {
   double infeasibility_penalty = 1000;
   static void Declare(OptionsDeclaration<WallOptions>& d) {
     d.Add("target", &WallOptions::target,
-          "Success when the cost is at most this: about the cost of the block within 4 cm of the target with the "
+          "Success when the cost is at most this: about the cost of the block within 3 cm of the target with the "
           "gripper beside it (the untouched scene costs about 20).")
         .InRange(-10, 1000);
     d.Add("reference_compat", &WallOptions::reference_compat,
