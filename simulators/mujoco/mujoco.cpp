@@ -195,7 +195,9 @@ class Mujoco final : public Simulator {
       rollout->message = e.what();
       return true;
     }
-    const auto [m, d] = Data(cm);
+    const std::pair<mjModel*, mjData*> slot = Data(cm);
+    mjModel* const m = slot.first;
+    mjData* const d = slot.second;
 
     // Initial state: the scene's q at rest, bodies where the scene has them.
     for (int k = 0; k < n; ++k) d->qpos[cm->dof_qpos[k]] = scene.q()[k];
