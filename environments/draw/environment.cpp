@@ -96,10 +96,7 @@ class DrawEnvironment final : public Environment {
   /// <prefix>/share/mops/prompts/draw when installed, else the source tree's environments/draw/prompts.
   std::filesystem::path PromptDirectory() const override {
     std::error_code ec;
-    const std::filesystem::path plugin = boost::dll::this_line_location(ec);
-    const std::filesystem::path installed =
-        plugin.parent_path().parent_path().parent_path().parent_path() / "share" / "mops" / "prompts" / "draw";
-    return std::filesystem::is_directory(installed) ? installed : std::filesystem::path(MOPS_DRAW_PROMPTS_DIR);
+    return PluginDataDirectory(boost::dll::this_line_location(ec), "prompts/draw", MOPS_DRAW_PROMPTS_DIR);
   }
 
  protected:

@@ -141,10 +141,7 @@ class PushEnvironment final : public Environment {
   /// <prefix>/share/mops/prompts/push when installed, else the source tree's environments/push/prompts.
   std::filesystem::path PromptDirectory() const override {
     std::error_code ec;
-    const std::filesystem::path plugin = boost::dll::this_line_location(ec);
-    const std::filesystem::path installed =
-        plugin.parent_path().parent_path().parent_path().parent_path() / "share" / "mops" / "prompts" / "push";
-    return std::filesystem::is_directory(installed) ? installed : std::filesystem::path(MOPS_PUSH_PROMPTS_DIR);
+    return PluginDataDirectory(boost::dll::this_line_location(ec), "prompts/push", MOPS_PUSH_PROMPTS_DIR);
   }
 
  protected:

@@ -337,4 +337,12 @@ MethodResult Method::Run(MethodContext& context) {
   return result;
 }
 
+std::filesystem::path PluginDataDirectory(const std::filesystem::path& plugin, const std::string& relative,
+                                          const std::filesystem::path& fallback) {
+  const std::filesystem::path installed =
+      plugin.parent_path().parent_path().parent_path().parent_path() / "share" / "mops" / relative;
+  std::error_code ec;
+  return !plugin.empty() && std::filesystem::is_directory(installed, ec) ? installed : fallback;
+}
+
 }  // namespace mops

@@ -104,6 +104,12 @@ class Environment : public PluginObject {
                                                      const Rollout& rollout) const = 0;
 };
 
+/// An environment plugin's installed data directory, <prefix>/share/mops/<relative>, when the plugin
+/// file `plugin` (its boost::dll::this_line_location()) lies in <prefix>/lib/mops/plugins and that
+/// directory exists; else `fallback` (the source tree's copy, for a build tree).
+std::filesystem::path PluginDataDirectory(const std::filesystem::path& plugin, const std::string& relative,
+                                          const std::filesystem::path& fallback);
+
 template <>
 struct PluginKindOf<Environment> {
   static constexpr PluginKind value = PluginKind::kEnvironment;
