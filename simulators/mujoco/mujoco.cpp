@@ -2,10 +2,10 @@
 // an MJCF model built in memory (loaded through MuJoCo's virtual file system): the robot from its
 // URDF model (links with their inertials, joints with armature and damping, collision shapes as
 // geoms), every scene body as a geom (moving bodies on a free joint, mass 0 = static), and one
-// servo per joint. The robot is jointed and controlled, never replayed: each joint's `general`
-// actuator is a PD servo on the planned trajectory (reference position plus a velocity
-// feed-forward) clamped at the joint's effort limit, plus gravity and Coriolis compensation
-// (MuJoCo 2.2.2 has no gravcomp), integrated implicitly.
+// motor per joint. The robot is jointed and controlled, never replayed: each joint is a PD servo on
+// the planned trajectory (reference position plus a velocity feed-forward) clamped at the joint's
+// effort limit, plus gravity and Coriolis compensation (MuJoCo 2.2.2 has no gravcomp); the servo's
+// damping is joint damping, which the integrator treats implicitly.
 //
 // Contact: only the end effector (the links rigidly attached to the last moving joint's child,
 // unless `contact_links` names others) touches anything; scene bodies touch each other and the end
@@ -714,8 +714,6 @@ class Mujoco final : public Simulator {
       const double inertia = M[static_cast<std::size_t>(dof) * m->nv + dof];
       cm->kp.push_back(inertia * w * w);
       cm->kv.push_back(2 * o_.servo_damping_ratio * inertia * w);
-      const int a = cm->actuator[k];
-      (void)a;
     }
     cache_.emplace(xml, cm);
     return cm;
