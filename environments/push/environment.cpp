@@ -42,6 +42,7 @@ struct PushOptions {
   double broadside_weight = 0;
   double down_tolerance = 0;
   double velocity_fraction = 0.8;
+  bool ik_guess = false;
 
   static void Declare(OptionsDeclaration<PushOptions>& d) {
     d.Add("scene", &PushOptions::scene, {{"blocks", SceneKind::kBlocks}, {"wall", SceneKind::kWall}},
@@ -73,6 +74,9 @@ struct PushOptions {
           "Weight of the hand facing the push (its finger axis across the push direction, so that the palm does not "
           "reach over a tall block); off by default: with the speed limits it often leaves the push infeasible.")
         .AtLeast(0);
+    d.Add("ik_guess", &PushOptions::ik_guess,
+          "Start each push's solve from an inverse-kinematics guess (the hand pointing down over the start, then "
+          "along the push) instead of the start configuration repeated.");
     d.Add("velocity_fraction", &PushOptions::velocity_fraction,
           "Planned joint speeds stay below this share of the Panda's limits (0: unlimited).")
         .InRange(0, 1);
@@ -111,6 +115,7 @@ class PushEnvironment final : public Environment {
     skill_.broadside_weight = o.broadside_weight;
     skill_.down_tolerance = o.down_tolerance;
     skill_.velocity_fraction = o.velocity_fraction;
+    skill_.ik_guess = o.ik_guess;
     if (o.reference_compat) {
       skill_.push_height = 0.05;
       skill_.approach = Approach::kDirect;

@@ -180,6 +180,25 @@ TEST(MujocoPush, ACentredPushCarriesTheBlockAlongTheLine) {
   EXPECT_LT(deviation, 0.002);
 }
 
+TEST(PushEnvironment, AnInverseKinematicsGuessLetsTheHandBeHeldDown) {
+  // With `ik_guess` the solve starts from the hand pointing down over the start: the hard 20-degree
+  // limit on the hand's tilt (`down_tolerance`), which stalls aula from the repeated start, converges.
+  const Scene scene = OneBlock("block5", {0.1, 0.15});
+  auto env = Make<Environment>("push", "{ik_guess: true, down_tolerance: 0.94}");
+  auto aula = Make<TrajectorySolver>("aula");
+  CompileResult c = env->Compile({{"push_motion", {0.1, 0.05, 0.1, 0.3}}}, scene);
+  ASSERT_TRUE(c.ok) << c.error;
+  TrajectoryProblem& problem = c.segments[0].problem;
+  problem.set_q_start(scene.q());
+  const SolveResult r = aula->Solve(problem);
+  ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
+  const int tcp = scene.robot().LinkIndex("panda_tcp");
+  for (int t = 12; t < r.trajectory.steps; ++t) {  // from the descent on
+    const Pose hand = scene.base() * scene.robot().LinkPose(r.trajectory.row(t), tcp);
+    EXPECT_GT(-hand.R(2, 2), 0.94 - 1e-3) << "step " << t;
+  }
+}
+
 TEST(MujocoPush, AnOffCentrePushTurnsTheBlockAwayFromTheContactSide) {
   // Pushing along +y 12 mm right of the centre turns the block counter-clockwise (positive yaw), and
   // the mirror push turns it the other way by about as much.

@@ -1,11 +1,41 @@
 #include "mops/push/skill.hpp"
 
+#include <Eigen/Dense>
+
 #include <cmath>
 
 #include "mops/error.hpp"
 #include "mops/push/scene.hpp"
 
 namespace mops::push {
+namespace {
+
+// Damped least squares for the fingertips at `target` (world) with the hand pointing down, from
+// `seed`, within the joint limits: the initial guess of a push (a guess, so a rough answer serves).
+Eigen::VectorXd DownIk(const RobotModel& robot, const Pose& base, int tcp, const Eigen::Vector3d& target,
+                       Eigen::VectorXd q) {
+  const Eigen::Vector3d p_goal = base.Inverse() * target;
+  const Eigen::Vector3d down = base.R.transpose() * -Eigen::Vector3d::UnitZ();
+  const Eigen::VectorXd lo = robot.LowerLimits(), hi = robot.UpperLimits();
+  const int n = robot.dofs();
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jp(3, n), Jw(3, n);
+  for (int it = 0; it < 40; ++it) {
+    Eigen::Vector3d p;
+    robot.PointJacobian(q.data(), tcp, Eigen::Vector3d::Zero(), &p, &Jp, &Jw);
+    const Eigen::Vector3d z = robot.LinkPose(q.data(), tcp).R.col(2);
+    Eigen::VectorXd r(6);
+    r << p - p_goal, 0.3 * (z - down);
+    if (r.norm() < 1e-5) break;
+    Eigen::MatrixXd J(6, n);
+    for (int i = 0; i < n; ++i) J.col(i) << Jp.col(i), 0.3 * Eigen::Vector3d(Jw.col(i)).cross(z);
+    const Eigen::MatrixXd H = J.transpose() * J + 1e-3 * Eigen::MatrixXd::Identity(n, n);
+    q -= H.ldlt().solve(J.transpose() * r);
+    q = q.cwiseMax(lo).cwiseMin(hi);
+  }
+  return q;
+}
+
+}  // namespace
 
 TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                               std::shared_ptr<const RobotModel> robot, const Pose& base, const Eigen::VectorXd& q_start,
@@ -78,6 +108,27 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
   p.Add(Objective{"on_line", tip, ObjectiveType::kEq, spp, steps - 1, o.precision, S,
                   Eigen::Matrix3d::Identity() - delta * delta.transpose()});
   p.AddEq("push_end", tip, steps - 1, steps - 1, o.precision, E);
+  if (o.ik_guess) {  // start the solver from the hand over S, down onto S, along the line to E
+    Trajectory guess;
+    guess.steps = steps;
+    guess.dofs = p.dofs();
+    guess.dt = p.dt();
+    const Eigen::Vector3d up = S + Eigen::Vector3d(0, 0, o.lift_height - o.push_height);
+    const int descend_first = o.approach == Approach::kLifted ? static_cast<int>(std::lround(0.75 * spp)) : spp - 1;
+    const Eigen::VectorXd q_up = DownIk(*robot, base, tcp, up, q_start);
+    Eigen::VectorXd q = q_up;
+    for (int t = 0; t < steps; ++t) {
+      Eigen::Vector3d at = up;
+      if (t >= spp) {
+        at = S + (E - S) * (static_cast<double>(t - spp + 1) / o.push_steps);
+      } else if (t >= descend_first) {
+        at = up + (S - up) * (static_cast<double>(t - descend_first + 1) / (spp - descend_first));
+      }
+      q = t < descend_first ? q_up : DownIk(*robot, base, tcp, at, q);
+      guess.q.insert(guess.q.end(), q.data(), q.data() + q.size());
+    }
+    p.set_initial_guess(std::move(guess));
+  }
   return p;
 }
 

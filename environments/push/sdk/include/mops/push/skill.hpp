@@ -34,6 +34,7 @@ struct PushSkillOptions {
   double down_tolerance = 0;     ///< cos of the hand's tilt from straight down, at least, from the descent on (0: off)
   double broadside_weight = 0;    ///< cost of the hand's finger axis not lying across the push (from the descent on)
   double precision = 10;        ///< scale of the position equalities
+  bool ik_guess = false;        ///< start the solver from an inverse-kinematics guess (hand down over S, along S -> E)
   double velocity_fraction = 0.8;  ///< joint speeds stay below this share of the robot's limits (0: no limit)
 };
 
