@@ -105,18 +105,9 @@ class DrawEnvironment final : public Environment {
     for (std::size_t i = 0; i < actions.size(); ++i) {
       const Action& a = actions[i];
       const std::string which = "action " + std::to_string(i) + " ('draw_line')";
-      if (a.params.size() != 4) {
-        result->error = which + " needs 4 numbers [x0, y0, x1, y1], got " + std::to_string(a.params.size());
-        return;
-      }
       double v[4];
+      if (!ReadNumbers(a, i, names, v, &result->error)) return;
       for (int k = 0; k < 4; ++k) {
-        const double* number = std::get_if<double>(&a.params[static_cast<std::size_t>(k)]);
-        if (number == nullptr) {
-          result->error = which + ": " + names[k] + " is not a number";
-          return;
-        }
-        v[k] = *number;
         const double limit = k % 2 == 0 ? board_.width : board_.height;
         if (!(v[k] > 0 && v[k] < limit)) {
           std::ostringstream m;

@@ -155,18 +155,9 @@ class PushEnvironment final : public Environment {
     for (std::size_t i = 0; i < actions.size(); ++i) {
       const Action& a = actions[i];
       const std::string which = "action " + std::to_string(i) + " ('" + a.name + "')";
-      if (a.params.size() != 4) {
-        result->error = which + " needs 4 numbers [start_x, start_y, end_x, end_y], got " + std::to_string(a.params.size());
-        return;
-      }
       double v[4];
+      if (!ReadNumbers(a, i, names, v, &result->error)) return;
       for (int k = 0; k < 4; ++k) {
-        const double* number = std::get_if<double>(&a.params[static_cast<std::size_t>(k)]);
-        if (number == nullptr) {
-          result->error = which + ": " + names[k] + " is not a number";
-          return;
-        }
-        v[k] = *number;
         if (std::abs(v[k]) > 5) {
           std::ostringstream m;
           m << which << ": " << names[k] << " = " << v[k] << " is not on the table (|x|, |y| <= 5 m)";

@@ -345,4 +345,25 @@ std::filesystem::path PluginDataDirectory(const std::filesystem::path& plugin, c
   return !plugin.empty() && std::filesystem::is_directory(installed, ec) ? installed : fallback;
 }
 
+bool ReadNumbers(const Action& action, std::size_t index, const char* const* names, std::size_t count, double* values,
+                 std::string* error) {
+  const std::string which = "action " + std::to_string(index) + " ('" + action.name + "')";
+  if (action.params.size() != count) {
+    std::string list;
+    for (std::size_t k = 0; k < count; ++k) list += (k ? ", " : "") + std::string(names[k]);
+    *error = which + " needs " + std::to_string(count) + " numbers [" + list + "], got " +
+             std::to_string(action.params.size());
+    return false;
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const double* number = std::get_if<double>(&action.params[k]);
+    if (number == nullptr) {
+      *error = which + ": " + names[k] + " is not a number";
+      return false;
+    }
+    values[k] = *number;
+  }
+  return true;
+}
+
 }  // namespace mops

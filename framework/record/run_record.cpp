@@ -235,6 +235,8 @@ std::string NumberText(double v) {
   return b;
 }
 
+std::string JsonNumberText(double v) { return std::isfinite(v) ? NumberText(v) : "null"; }
+
 std::string ShortNumberText(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);

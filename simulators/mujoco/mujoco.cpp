@@ -149,7 +149,6 @@ struct ErrorHandler {
 struct CompiledModel {
   mjModel* model = nullptr;
   std::vector<int> dof_qpos, dof_dof, actuator;  // per robot dof
-  std::vector<int> body_id;                      // per scene body: MuJoCo body, or -1 (static geom)
   std::vector<int> body_qpos, body_qvel, body_mocap;  // per scene body: -1 when none
   std::vector<std::vector<int>> body_geoms;           // per scene body
   std::vector<int> geom_body;                         // per MuJoCo geom: its scene body, or -1
@@ -677,7 +676,7 @@ class Mujoco final : public Simulator {
       }
     }
     for (const Body& body : scene.bodies()) {
-      int id = mj_name2id(m, mjOBJ_BODY, body.name.c_str());
+      const int id = mj_name2id(m, mjOBJ_BODY, body.name.c_str());
       std::vector<int> geoms;
       if (id >= 0) {
         for (int g = 0; g < m->ngeom; ++g) {
@@ -691,7 +690,6 @@ class Mujoco final : public Simulator {
       for (int g : geoms) {
         if (g >= 0) cm->geom_body[static_cast<std::size_t>(g)] = static_cast<int>(cm->body_geoms.size()) - 1;
       }
-      cm->body_id.push_back(id);
       const int joint = id >= 0 ? mj_name2id(m, mjOBJ_JOINT, body.name.c_str()) : -1;
       cm->body_qpos.push_back(joint >= 0 ? m->jnt_qposadr[joint] : -1);
       cm->body_qvel.push_back(joint >= 0 ? m->jnt_dofadr[joint] : -1);

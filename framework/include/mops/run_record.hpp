@@ -56,6 +56,8 @@ bool MarkFailedIfRunning(const std::filesystem::path& directory, const std::stri
 
 /// A number with every digit (shortest round-trip is not guaranteed, but %.17g reads back exactly).
 std::string NumberText(double v);
+/// NumberText as a JSON value: null for NaN and infinities.
+std::string JsonNumberText(double v);
 /// A number for people and for the LLM (%.6g).
 std::string ShortNumberText(double v);
 /// A CSV field, quoted when it holds a comma, a quote or a line break.

@@ -1,20 +1,11 @@
 #include "mops/draw/outcome.hpp"
 
-#include <cmath>
-#include <cstdio>
+#include "mops/run_record.hpp"
 
 namespace mops::draw {
 namespace {
 
-// A number as JSON: shortest round-trip text, null for NaN and infinities.
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-std::string Pair(const Eigen::Vector2d& v) { return "[" + Number(v.x()) + ", " + Number(v.y()) + "]"; }
+std::string Pair(const Eigen::Vector2d& v) { return "[" + JsonNumberText(v.x()) + ", " + JsonNumberText(v.y()) + "]"; }
 
 }  // namespace
 

@@ -2,20 +2,14 @@
 #include "mops/push/task.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include "mops/error.hpp"
+#include "mops/run_record.hpp"
 
 namespace mops::push {
 namespace {
 
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-std::string Vec(const Eigen::Vector3d& v) { return "[" + Number(v.x()) + ", " + Number(v.y()) + ", " + Number(v.z()) + "]"; }
+std::string Vec(const Eigen::Vector3d& v) { return "[" + JsonNumberText(v.x()) + ", " + JsonNumberText(v.y()) + ", " + JsonNumberText(v.z()) + "]"; }
 std::string Name(const std::string& s) {  // names are identifiers of the environment's scenes
   std::string out = "\"";
   for (char c : s) {
@@ -29,7 +23,7 @@ std::string Bodies(const std::vector<BodyState>& bodies) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const BodyState& b = bodies[i];
     s += (i ? ", " : "") + std::string("{\"name\": ") + Name(b.name) + ", \"position\": " + Vec(b.pose.p) +
-         ", \"yaw\": " + Number(std::atan2(b.pose.R(1, 0), b.pose.R(0, 0))) + ", \"up\": " + Vec(b.pose.R.col(2)) + "}";
+         ", \"yaw\": " + JsonNumberText(std::atan2(b.pose.R(1, 0), b.pose.R(0, 0))) + ", \"up\": " + Vec(b.pose.R.col(2)) + "}";
   }
   return s + "]";
 }

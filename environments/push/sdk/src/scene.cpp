@@ -78,7 +78,6 @@ PushScene BuildScene(SceneKind kind, bool reference_compat) {
   s.markers.push_back(Box(kTarget, {0.1, 0.2, 0.1}, {0.4, 0.1, 0.7}, 1.2 * std::numbers::pi, {0, 1, 0}, 0, 0));
   s.scene.AddFrame(SceneFrame{kTarget, "", s.markers.back().pose});
   s.frames = {{"big_red_block", 0.005, 1, false}, {kTarget, 0.005, 0.1, true}, {"wall", 0.001, 1, false}};
-  s.initial_block = {-0.3, 0.3, 0.7};
   return s;
 }
 

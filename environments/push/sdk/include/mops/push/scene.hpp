@@ -35,7 +35,6 @@ struct PushScene {
   std::vector<PushFrameInfo> frames;  ///< the reference's relevant_frames, in its order
   /// Markers (the wall task's target): pose, size and colour; they are not bodies of the scene.
   std::vector<Body> markers;
-  Eigen::Vector3d initial_block = Eigen::Vector3d::Zero();  ///< wall task: p_init
 };
 
 /// Builds a scene. `reference_compat`: the blocks start at z 0.7 (2–2.5 cm above the table).
