@@ -395,6 +395,11 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
   d.Add("solve_time_s", &RunSettings::solve_time_s, "Wall-time limit of one trajectory solve (its stop condition).")
       .Above(0);
   d.Add("simulate_time_s", &RunSettings::simulate_time_s, "Wall-time limit of one simulation (null: none).").Above(0);
+  d.Add("warm_start", &RunSettings::warm_start,
+        "Start every segment's trajectory solve from the solution (and multipliers) of the same segment of the "
+        "nearest candidate (Euclidean, in the optimiser's parameters) of the previous batch, instead of the "
+        "problem's initial guess. Deterministic for any number of workers: a batch only sees batches that are "
+        "complete. The solver decides what it uses (aula: warm_start, warm_penalty). false: every solve cold.");
   d.Add("time_limit_s", &RunSettings::time_limit_s,
         "Wall-time limit of the whole run (null: none); the method stops between evaluations and records what it has.")
       .Above(0);

@@ -12,10 +12,25 @@ Eigen::VectorXd LastRow(const Trajectory& t) {
   return Eigen::Map<const Eigen::VectorXd>(t.row(t.steps - 1), t.dofs);
 }
 
+// The first of `warm` whose segment `k` converged on a problem of `problem`'s shape; null: none.
+const SolveResult* WarmSolution(const std::vector<const SegmentSolutions*>& warm, std::size_t k,
+                                const TrajectoryProblem& problem) {
+  for (const SegmentSolutions* solutions : warm) {
+    if (solutions == nullptr || solutions->size() <= k) continue;
+    const SolveResult& r = (*solutions)[k];
+    if (r.status == SolveStatus::kConverged && r.trajectory.steps == problem.steps() &&
+        r.trajectory.dofs == problem.dofs()) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& actions, const Scene& scene,
-                            double compile_failure_cost, const StopCondition& stop) {
+                            double compile_failure_cost, const StopCondition& stop,
+                            const std::vector<const SegmentSolutions*>& warm) {
   PlanEvaluation e;
   auto t = Clock::now();
   e.compile = p.environment.Compile(actions, scene);
@@ -34,13 +49,19 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
   auto state = std::make_shared<Scene>(scene);  // where the simulation has left the world
   Eigen::VectorXd planned_end = scene.q();
   bool first = true;
+  auto solutions = std::make_shared<SegmentSolutions>();
+  e.solutions = solutions;
   for (Segment& segment : e.compile.segments) {
     const std::size_t a = static_cast<std::size_t>(segment.action);
     segment.problem.set_q_start(segment.start == SegmentStart::kPlanned ? planned_end : state->q());
     e.trajectory.dt = segment.problem.dt();
     t = Clock::now();
-    const SolveResult r = p.solver.Solve(segment.problem, nullptr, stop.Within(p.solve_time_s));
+    const SolveResult* from = WarmSolution(warm, solutions->size(), segment.problem);
+    const WarmStart warm_start = from ? WarmStart::From(*from) : WarmStart{};
+    solutions->push_back(p.solver.Solve(segment.problem, from ? &warm_start : nullptr, stop.Within(p.solve_time_s)));
+    const SolveResult& r = solutions->back();
     e.solve_s += Since(t);
+    e.solve_iterations += r.iterations;
     e.max_violation = std::max({e.max_violation, r.max_eq_violation, r.max_ineq_violation});
     e.execution.statuses[a] = r.status;
     if (r.status != SolveStatus::kConverged) {
@@ -102,12 +123,14 @@ Evaluation ToEvaluation(const PlanEvaluation& plan) {
   v.error = plan.error;
   if (plan.compile.ok) v.solve_status = std::string(ToString(plan.worst_status));
   v.violation = plan.max_violation;
+  v.solve_iterations = plan.solve_iterations;
   v.compile_s = plan.compile_s;
   v.solve_s = plan.solve_s;
   v.simulate_s = plan.simulate_s;
   v.cost_s = plan.cost_s;
   v.outcome = plan.outcome;
   v.final_scene = plan.final_scene;
+  v.solutions = plan.solutions;
   return v;
 }
 

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -23,6 +24,28 @@ using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// An evaluated candidate whose segment solutions later candidates may start from.
+struct WarmAnchor {
+  std::vector<double> x;
+  std::shared_ptr<const SegmentSolutions> solutions;
+};
+
+// The anchors' solutions by the distance of their candidate to `x` (squared Euclidean, ties by
+// order): deterministic, so the warm starts do not depend on threads or timing.
+std::vector<const SegmentSolutions*> NearestFirst(const std::vector<WarmAnchor>& anchors, const std::vector<double>& x) {
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    if (anchors[i].x.size() != x.size()) continue;
+    double d = 0;
+    for (std::size_t j = 0; j < x.size(); ++j) d += (x[j] - anchors[i].x[j]) * (x[j] - anchors[i].x[j]);
+    order.emplace_back(d, i);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<const SegmentSolutions*> nearest;
+  for (const auto& [d, i] : order) nearest.push_back(anchors[i].solutions.get());
+  return nearest;
+}
 
 }  // namespace
 
@@ -186,6 +209,10 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       continue;
     }
 
+    // Warm starts: the previous batch's solved evaluations. Only `keep` (between batches) changes
+    // them, so every candidate of a batch sees the same ones, whatever the number of workers.
+    std::vector<WarmAnchor> anchors;
+
     // One evaluation: plan -> compile -> solve and simulate per segment -> outcome -> cost.
     const EvaluationFunction evaluate = [&](const std::vector<double>& x, std::int64_t) {
       const auto t0 = Clock::now();
@@ -196,12 +223,18 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         e.ok = false;
         e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
       } else {
-        e = ToEvaluation(EvaluatePlan(pipeline, plan.actions, scene, run.penalty, stop));
+        e = ToEvaluation(EvaluatePlan(pipeline, plan.actions, scene, run.penalty, stop, NearestFirst(anchors, x)));
       }
       e.program_s = program_s;
       return e;
     };
     auto keep = [&](const std::vector<Evaluation>& batch) {
+      if (run.warm_start) {
+        anchors.clear();
+        for (const Evaluation& r : batch) {
+          if (r.solutions && !r.solutions->empty()) anchors.push_back({r.x, r.solutions});
+        }
+      }
       record.AppendEvaluations(a, batch);
       for (const Evaluation& r : batch) {
         attempt.costs.push_back(r.value);

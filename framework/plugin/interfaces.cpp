@@ -110,7 +110,7 @@ std::string_view ToString(SolveStatus status) {
   return "unknown";
 }
 
-SolveResult TrajectorySolver::Solve(const TrajectoryProblem& problem, const Trajectory* warm_start,
+SolveResult TrajectorySolver::Solve(const TrajectoryProblem& problem, const WarmStart* warm_start,
                                    const StopCondition& stop) const {
   SolveResult result;
   const auto start = std::chrono::steady_clock::now();

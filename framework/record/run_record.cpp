@@ -263,7 +263,7 @@ void RunRecord::AppendEvaluations(int attempt, const std::vector<Evaluation>& ba
     std::snprintf(violation, sizeof violation, "%.3g", r.violation);
     rows += std::to_string(attempt) + "," + std::to_string(r.index) + "," + NumberText(r.value) + "," +
             (r.ok ? "1" : "0") + "," + (r.solve_status.empty() ? std::string("-") : r.solve_status) + "," + violation +
-            "," + timing + "," + CsvField(terms) + "," + CsvField(r.error) + "," + CsvField(px) + "\n";
+            "," + std::to_string(r.solve_iterations) + "," + timing + "," + CsvField(terms) + "," + CsvField(r.error) + "," + CsvField(px) + "\n";
   }
   std::fputs(rows.c_str(), csv_);
   std::fflush(csv_);

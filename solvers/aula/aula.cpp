@@ -32,6 +32,8 @@ enum class LinearSolver { kSparseNormalCholesky, kDenseNormalCholesky, kDenseQr 
 
 enum class SparseLibrary { kSuiteSparse, kEigenSparse };
 
+enum class WarmPenalty { kInitial, kFinal };
+
 struct AulaOptions {
   double tolerance = 1e-4;
   int max_outer = 40;
@@ -43,7 +45,8 @@ struct AulaOptions {
   MuSchedule mu_schedule = MuSchedule::kAlways;
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
   SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
-  bool warm_start = false;
+  bool warm_start = true;
+  WarmPenalty warm_penalty = WarmPenalty::kInitial;
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
   double trust_region_radius = 1e6;
@@ -119,8 +122,13 @@ struct AulaOptions {
           "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so "
           "off is measured a little faster.");
     d.Add("warm_start", &AulaOptions::warm_start,
-          "Start from the given trajectory instead of the problem's initial guess (off: a measured prototype "
-          "found warm starts inside CMA-ES change which optimum it reaches).");
+          "Use a warm start when the caller gives one (the host does when run.warm_start is on): its "
+          "trajectory instead of the problem's initial guess and, when their count matches, its multipliers. "
+          "false: every solve starts cold.");
+    d.Add("warm_penalty", &AulaOptions::warm_penalty, {{"initial", WarmPenalty::kInitial}, {"final", WarmPenalty::kFinal}},
+          "The penalty a warm-started solve begins with: initial (mu0, as a cold solve) or final (the one "
+          "the warm start's solve ended at, with its multipliers: a solution of a nearby problem is then "
+          "nearly feasible and needs no penalty ramp).");
   }
 };
 
@@ -441,12 +449,11 @@ class Aula final : public TrajectorySolver {
   explicit Aula(const AulaOptions& options) : options_(options) {}
 
  protected:
-  void DoSolve(const TrajectoryProblem& problem, const Trajectory* warm_start, const StopCondition& stop_condition,
+  void DoSolve(const TrajectoryProblem& problem, const WarmStart* warm, const StopCondition& stop_condition,
                SolveResult* result) const override {
-    Trajectory x = options_.warm_start && warm_start && warm_start->steps == problem.steps() &&
-                           warm_start->dofs == problem.dofs()
-                       ? *warm_start
-                       : problem.initial_guess();
+    const bool warm_x = options_.warm_start && warm && warm->trajectory &&
+                        warm->trajectory->steps == problem.steps() && warm->trajectory->dofs == problem.dofs();
+    Trajectory x = warm_x ? *warm->trajectory : problem.initial_guess();
     SolveState state;
     state.mu = options_.mu0;
     state.speculative_jacobians = options_.speculative_jacobians;
@@ -460,6 +467,11 @@ class Aula final : public TrajectorySolver {
         total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
     }
     std::vector<double> multipliers(total_rows, 0.0);
+    if (warm_x && warm->multipliers && warm->multipliers->size() == total_rows) {
+      multipliers = *warm->multipliers;
+      if (options_.warm_penalty == WarmPenalty::kFinal && warm->penalty > 0)
+        state.mu = std::min(warm->penalty, options_.mu_max);
+    }
 
     ceres::Problem::Options problem_options;
     problem_options.enable_fast_removal = false;
@@ -573,6 +585,8 @@ class Aula final : public TrajectorySolver {
       if (stop_condition.StopRequested()) {
         Finish(problem, x, SolveStatus::kTimeLimit,
                stop_condition.Cancelled() ? "stopped" : "time limit reached", iterations, result);
+        result->multipliers = std::move(multipliers);
+        result->penalty = state.mu;
         return;
       }
       so.max_solver_time_in_seconds = std::min(1e9, stop_condition.SecondsLeft());
@@ -615,6 +629,8 @@ class Aula final : public TrajectorySolver {
       }
       if (violation <= options_.tolerance) {
         Finish(problem, x, SolveStatus::kConverged, "", iterations, result);
+        result->multipliers = std::move(multipliers);
+        result->penalty = state.mu;
         return;
       }
       // Infeasible: the violation stopped falling although the penalty is at its largest.

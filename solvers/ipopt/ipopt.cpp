@@ -284,7 +284,7 @@ class IpoptSolver final : public TrajectorySolver {
   explicit IpoptSolver(const IpoptOptions& options) : options_(options) {}
 
  protected:
-  void DoSolve(const TrajectoryProblem& problem, const Trajectory*, const StopCondition& stop, SolveResult* result) const override {
+  void DoSolve(const TrajectoryProblem& problem, const WarmStart*, const StopCondition& stop, SolveResult* result) const override {
     const TrajectoryNlp::Hessian hessian = options_.hessian == HessianChoice::kExact          ? TrajectoryNlp::Hessian::kExact
                                            : options_.hessian == HessianChoice::kGaussNewton ? TrajectoryNlp::Hessian::kGaussNewton
                                                                                 : TrajectoryNlp::Hessian::kNone;

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "mops/run_record.hpp"
 #include "test_support.hpp"
@@ -40,6 +42,30 @@ std::string Experiment(const std::string& method, const std::string& replies, in
          "llm: {plugin: replay, options: {transcript: " + replies + "}}\nenvironment: {plugin: draw}\n"
          "task: {plugin: star}\nrun: {workers: 2}\n"
          "method: {plugin: " + method + ", options: {budget: " + std::to_string(budget) + ", max_feedbacks: 1}}\n";
+}
+
+// evaluations.csv as cells per row, without the timing columns (seconds … cost_s).
+std::vector<std::vector<std::string>> Rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    bool quoted = false;
+    std::string cell;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      if (ch == ',' && !quoted) {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += ch;
+      }
+    }
+    cells.push_back(cell);
+    if (cells.size() > 13) cells.erase(cells.begin() + 7, cells.begin() + 13);
+    rows.push_back(cells);
+  }
+  return rows;
 }
 
 class MetaLoop : public ::testing::Test {
@@ -104,6 +130,33 @@ TEST_F(MetaLoop, SameSeedSameResultWhateverTheWorkers) {
   const auto rb = nlohmann::json::parse(ReadFile(dir_.path() / "b/result.json"));
   EXPECT_EQ(ra["best_cost"], rb["best_cost"]);
   EXPECT_EQ(ra["best_params"], rb["best_params"]);
+  // Every evaluation alike (warm starts included: they only see complete batches), timings aside.
+  EXPECT_EQ(Rows(dir_.path() / "a/evaluations.csv"), Rows(dir_.path() / "b/evaluations.csv"));
+}
+
+// Warm starts (run.warm_start, on by default): the first batch has nothing to start from and is
+// solved as cold runs solve it; later batches start from their nearest earlier candidates and need
+// far fewer solver iterations.
+TEST_F(MetaLoop, WarmStartsSaveSolverIterationsAfterTheFirstBatch) {
+  CopyPresets();
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 40));
+  const auto warm = RunCli({"--quiet", "run", config.string(), "--out", (dir_.path() / "warm").string()});
+  const auto cold =
+      RunCli({"--quiet", "run", config.string(), "run.warm_start=false", "--out", (dir_.path() / "cold").string()});
+  ASSERT_EQ(warm.exit_code, 0) << warm.err;
+  ASSERT_EQ(cold.exit_code, 0) << cold.err;
+  const auto w = Rows(dir_.path() / "warm/evaluations.csv"), c = Rows(dir_.path() / "cold/evaluations.csv");
+  ASSERT_EQ(w.size(), 41u);
+  ASSERT_EQ(c.size(), 41u);
+  EXPECT_EQ(w[1], c[1]);  // evaluation 0 is in the first batch
+  long warm_iterations = 0, cold_iterations = 0;
+  for (std::size_t i = 21; i < w.size(); ++i) {  // past CMA-ES's first batch (13 candidates here)
+    warm_iterations += std::stol(w[i][6]);
+    cold_iterations += std::stol(c[i][6]);
+  }
+  EXPECT_GT(cold_iterations, 0);
+  EXPECT_LT(warm_iterations, 0.8 * cold_iterations);
 }
 
 // A run whose LLM never answered did not run the method: it ends "failed", with a non-zero exit,

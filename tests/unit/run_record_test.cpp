@@ -78,7 +78,7 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
     std::ifstream in(csv_path);
     std::vector<std::string> rows;
     for (std::string line; std::getline(in, line);) {
-      // drop the timing columns (seconds … cost_s, indices 6 to 11), keep everything else
+      // drop the timing columns (seconds … cost_s, indices 7 to 12), keep everything else
       std::vector<std::string> cells;
       std::size_t start = 0;
       while (true) {
@@ -87,7 +87,7 @@ TEST(RunRecord, BboRunLeavesACompleteRecord) {
         if (comma == std::string::npos) break;
         start = comma + 1;
       }
-      cells.erase(cells.begin() + 6, cells.begin() + 12);
+      cells.erase(cells.begin() + 7, cells.begin() + 13);
       std::string joined;
       for (const auto& c : cells) joined += c + ",";
       rows.push_back(joined);

@@ -16,6 +16,7 @@ namespace mops {
 
 class Outcome;  // mops/environment.hpp
 class Scene;    // mops/scene.hpp
+struct SolveResult;  // mops/trajectory_solver.hpp
 
 /// Everything one evaluation produced, as one value (the best one is kept, never recomputed).
 /// A plain objective fills index, x, value, ok, error and seconds; a plan evaluation the rest.
@@ -31,9 +32,12 @@ struct Evaluation {
   std::string note;                                   ///< the task's note (an early-exit constant)
   std::string solve_status;                           ///< worst solve status of the segments ("" none)
   double violation = 0;                               ///< max constraint violation of the solves
+  int solve_iterations = 0;                           ///< the solver's iterations, all segments
   double program_s = 0, compile_s = 0, solve_s = 0, simulate_s = 0, cost_s = 0;
   std::shared_ptr<const Outcome> outcome;   ///< the environment's outcome; null when nothing ran
   std::shared_ptr<const Scene> final_scene; ///< the scene after the rollout; null when nothing ran
+  /// Each solved segment's result (a later evaluation's warm start); null when nothing was solved.
+  std::shared_ptr<const std::vector<SolveResult>> solutions;
 };
 
 /// One candidate's evaluation. `index` is the candidate's global evaluation number, so an

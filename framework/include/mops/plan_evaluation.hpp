@@ -27,16 +27,21 @@ struct PlanPipeline {
   double simulate_time_s = INFINITY;
 };
 
+/// The solves of a plan evaluation's segments, in order: what a later evaluation warm-starts from.
+using SegmentSolutions = std::vector<SolveResult>;
+
 struct PlanEvaluation {
   CompileResult compile;
   PlanExecution execution;
   Trajectory trajectory;  ///< the segments that were solved, one after the other
+  std::shared_ptr<const SegmentSolutions> solutions;  ///< each solved segment's result, in order
   Rollout rollout;        ///< their simulations, appended
   std::shared_ptr<const Outcome> outcome;
   std::shared_ptr<const Scene> final_scene;
   CostReport cost;
   SolveStatus worst_status = SolveStatus::kConverged;  ///< of the segments attempted
   double max_violation = 0;
+  int solve_iterations = 0;  ///< the solver's iterations, all segments
   double compile_s = 0, solve_s = 0, simulate_s = 0, cost_s = 0;
   std::string error;  ///< why the plan could not be scored normally ("" when it was)
 };
@@ -45,8 +50,12 @@ struct PlanEvaluation {
 /// fails, stops the execution (the later actions are not attempted, as in the reference); the
 /// environment and the task then see what was executed. A plan that does not compile gets no
 /// rollout or outcome, `error` says why and `cost.total` is `compile_failure_cost`.
+///
+/// `warm`: earlier evaluations' solutions, nearest first. Segment k's solve starts from the first
+/// of them whose segment k converged on a problem of the same shape (steps and joints); none: cold.
 PlanEvaluation EvaluatePlan(const PlanPipeline& pipeline, const std::vector<Action>& actions, const Scene& scene,
-                            double compile_failure_cost, const StopCondition& stop = {});
+                            double compile_failure_cost, const StopCondition& stop = {},
+                            const std::vector<const SegmentSolutions*>& warm = {});
 
 /// The Evaluation value of a plan evaluation (its cost, terms, statuses, timings and outcome).
 Evaluation ToEvaluation(const PlanEvaluation& plan);

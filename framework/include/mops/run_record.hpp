@@ -86,7 +86,7 @@ struct RunResult {
 
 /// The columns of evaluations.csv, the same for every method.
 inline constexpr const char* kEvaluationsHeader =
-    "attempt,index,cost,ok,solve_status,violation,seconds,program_s,compile_s,solve_s,simulate_s,cost_s,terms,error,"
+    "attempt,index,cost,ok,solve_status,violation,solve_iterations,seconds,program_s,compile_s,solve_s,simulate_s,cost_s,terms,error,"
     "params\n";
 
 /// The record of one run: provenance in run.json (rewritten atomically at every state change),
