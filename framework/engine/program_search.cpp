@@ -209,9 +209,13 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       continue;
     }
 
-    // Warm starts: the previous batch's solved evaluations. Only `keep` (between batches) changes
-    // them, so every candidate of a batch sees the same ones, whatever the number of workers.
+    // Warm starts: the previous batch's solved evaluations and the best one so far (a hill
+    // climber's next candidate is near its best, not near its last rejected one). Only `keep`
+    // (between batches) changes them, so every candidate of a batch sees the same ones, whatever
+    // the number of workers.
     std::vector<WarmAnchor> anchors;
+    WarmAnchor best_anchor;
+    double best_anchor_value = INFINITY;
 
     // One evaluation: plan -> compile -> solve and simulate per segment -> outcome -> cost.
     const EvaluationFunction evaluate = [&](const std::vector<double>& x, std::int64_t) {
@@ -231,9 +235,17 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     auto keep = [&](const std::vector<Evaluation>& batch) {
       if (run.warm_start) {
         anchors.clear();
+        bool best_in_batch = false;
         for (const Evaluation& r : batch) {
-          if (r.solutions && !r.solutions->empty()) anchors.push_back({r.x, r.solutions});
+          if (!r.solutions || r.solutions->empty()) continue;
+          anchors.push_back({r.x, r.solutions});
+          if (r.value < best_anchor_value) {
+            best_anchor_value = r.value;
+            best_anchor = anchors.back();
+            best_in_batch = true;
+          }
         }
+        if (best_anchor.solutions && !best_in_batch) anchors.push_back(best_anchor);
       }
       record.AppendEvaluations(a, batch);
       for (const Evaluation& r : batch) {
