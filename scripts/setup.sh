@@ -21,7 +21,7 @@ packages=(
   libmujoco-dev                           # the mujoco simulator (pushing)
   gnuplot-nox                             # cost plots
   libgtest-dev libbenchmark-dev           # tests and benchmarks
-  python3-cmaes                           # the peer in benchmarks/ (run with /usr/bin/python3)
+  python3-cmaes python3-yaml valgrind     # benchmarks/ (run with /usr/bin/python3; --callgrind)
 )
 
 # --slurm: also what the Slurm backend's test needs (a single-node cluster it starts itself).
