@@ -106,5 +106,34 @@ TEST(Aula, SmallDecreaseStopKeepsTheSolution) {
   EXPECT_LT(with_stop, without);
 }
 
+// A warm start from the solution of a nearby problem (the start moved a little, as the next
+// candidate's segment is) converges in fewer iterations to about the cold solution; one of
+// another shape is ignored: the solve is the cold one, iteration for iteration.
+TEST(Aula, WarmStartFromANearbySolution) {
+  TrajectoryProblem p = MakeBenchmarkProblem("push");
+  const auto aula = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", nullptr, OptionsContext{});
+  const SolveResult base = aula->Solve(p);
+  ASSERT_EQ(base.status, SolveStatus::kConverged) << base.message;
+  EXPECT_FALSE(base.multipliers.empty());
+  EXPECT_GT(base.penalty, 0);
+
+  Eigen::VectorXd q = p.q_start();
+  q.array() += 0.02;
+  p.set_q_start(q);
+  const SolveResult cold = aula->Solve(p);
+  const WarmStart from_base = WarmStart::From(base);
+  const SolveResult warm = aula->Solve(p, &from_base);
+  ASSERT_EQ(cold.status, SolveStatus::kConverged) << cold.message;
+  ASSERT_EQ(warm.status, SolveStatus::kConverged) << warm.message;
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_NEAR(warm.cost, cold.cost, 0.02 * cold.cost);
+
+  const TrajectoryProblem longer = MakeBenchmarkProblem("push", p.steps() + 5);
+  const SolveResult longer_cold = aula->Solve(longer);
+  const SolveResult longer_warm = aula->Solve(longer, &from_base);
+  EXPECT_EQ(longer_warm.iterations, longer_cold.iterations);
+  EXPECT_EQ(longer_warm.cost, longer_cold.cost);
+}
+
 }  // namespace
 }  // namespace mops
