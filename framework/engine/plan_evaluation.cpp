@@ -50,7 +50,7 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
   Eigen::VectorXd planned_end = scene.q();
   bool first = true;
   auto solutions = std::make_shared<SegmentSolutions>();
-  e.solutions = solutions;
+  std::int64_t solution_values = 0;
   for (Segment& segment : e.compile.segments) {
     const std::size_t a = static_cast<std::size_t>(segment.action);
     segment.problem.set_q_start(segment.start == SegmentStart::kPlanned ? planned_end : state->q());
@@ -60,6 +60,7 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
     const WarmStart warm_start = from ? WarmStart::From(*from) : WarmStart{};
     solutions->push_back(p.solver.Solve(segment.problem, from ? &warm_start : nullptr, stop.Within(p.solve_time_s)));
     const SolveResult& r = solutions->back();
+    solution_values += static_cast<std::int64_t>(r.trajectory.q.size() + r.multipliers.size());
     e.solve_s += Since(t);
     e.solve_iterations += r.iterations;
     e.max_violation = std::max({e.max_violation, r.max_eq_violation, r.max_ineq_violation});
@@ -108,6 +109,7 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
     for (std::size_t i = 0; i < e.rollout.traces.size(); ++i) e.rollout.traces[i].frame = e.compile.observe.frames[i];
   }
   e.final_scene = state;
+  if (!solutions->empty() && solution_values <= p.max_kept_solution_values) e.solutions = std::move(solutions);
   t = Clock::now();
   e.outcome = p.environment.Interpret(scene, e.execution, e.rollout);
   e.cost = p.task.Cost(*e.outcome);

@@ -127,6 +127,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
   if (optimise) optimizer = context.Create<Optimizer>();
   PlanPipeline pipeline{*environment, *solver, *simulator, *task, run.solve_time_s,
                         run.simulate_time_s ? *run.simulate_time_s : INFINITY};
+  if (!run.warm_start) pipeline.max_kept_solution_values = 0;
 
   const Scene& scene = environment->InitialScene();
   const PromptTemplates prompts = PromptTemplates::Load(environment->PromptDirectory());

@@ -56,6 +56,35 @@ TEST(DrawPipeline, TheRecordedStarScoresAsTheReferenceSaysAndIsReallyDrawn) {
   EXPECT_LT(std::abs(e.cost.total - c.cost.total), 0.01);  // so a perfect plan scores below its target
 }
 
+// Warm starts through EvaluatePlan: a plan keeps one solution per segment; a nearby plan started
+// from them needs fewer solver iterations and draws the same number of strokes; solutions over
+// the pipeline's cap are not kept.
+TEST(DrawPipeline, SegmentSolutionsWarmStartANearbyPlan) {
+  auto env = Make<Environment>("draw");
+  auto aula = Make<TrajectorySolver>("aula");
+  auto kinematic = Make<Simulator>("kinematic");
+  auto star = Make<Task>("star");
+  const PlanPipeline pipeline{*env, *aula, *kinematic, *star};
+  const PlanEvaluation base = EvaluatePlan(pipeline, StarPlan(), env->InitialScene(), 1e10);
+  ASSERT_TRUE(base.error.empty()) << base.error;
+  ASSERT_NE(base.solutions, nullptr);
+  EXPECT_EQ(base.solutions->size(), base.compile.segments.size());
+
+  std::vector<Action> nearby = StarPlan();
+  for (Action& a : nearby) a.params[0] = std::get<double>(a.params[0]) + 0.004;
+  const PlanEvaluation cold = EvaluatePlan(pipeline, nearby, env->InitialScene(), 1e10);
+  const PlanEvaluation warm = EvaluatePlan(pipeline, nearby, env->InitialScene(), 1e10, {}, {base.solutions.get()});
+  ASSERT_TRUE(cold.error.empty()) << cold.error;
+  ASSERT_TRUE(warm.error.empty()) << warm.error;
+  EXPECT_LT(warm.solve_iterations, 0.8 * cold.solve_iterations);
+  EXPECT_EQ(dynamic_cast<const draw::DrawOutcome&>(*warm.outcome).strokes.size(), 10u);
+  EXPECT_NEAR(warm.cost.total, cold.cost.total, 0.05 * cold.cost.total + 0.05);
+
+  PlanPipeline capped = pipeline;
+  capped.max_kept_solution_values = 100;
+  EXPECT_EQ(EvaluatePlan(capped, StarPlan(), env->InitialScene(), 1e10).solutions, nullptr);
+}
+
 TEST(DrawPipeline, OutOfBoardAndMalformedActionsAreNamed) {
   auto env = Make<Environment>("draw");
   std::vector<Action> plan = StarPlan();

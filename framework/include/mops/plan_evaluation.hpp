@@ -3,6 +3,7 @@
 // state the previous segment left; interpret the rollout into the environment's outcome; score it.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,10 @@ struct PlanPipeline {
   /// Per-call limits (s); infinite means only the run's stop condition applies.
   double solve_time_s = INFINITY;
   double simulate_time_s = INFINITY;
+  /// PlanEvaluation::solutions are kept when their trajectories hold at most this many values
+  /// (warm starts of later evaluations; a plan over it keeps none, so a hostile program's huge plan
+  /// cannot make the host hold its solutions batch after batch). 0: never kept.
+  std::int64_t max_kept_solution_values = std::int64_t{1} << 20;
 };
 
 /// The solves of a plan evaluation's segments, in order: what a later evaluation warm-starts from.
@@ -34,7 +39,9 @@ struct PlanEvaluation {
   CompileResult compile;
   PlanExecution execution;
   Trajectory trajectory;  ///< the segments that were solved, one after the other
-  std::shared_ptr<const SegmentSolutions> solutions;  ///< each solved segment's result, in order
+  /// Each solved segment's result, in order; null when none was solved or they were over
+  /// PlanPipeline::max_kept_solution_values.
+  std::shared_ptr<const SegmentSolutions> solutions;
   Rollout rollout;        ///< their simulations, appended
   std::shared_ptr<const Outcome> outcome;
   std::shared_ptr<const Scene> final_scene;
