@@ -75,9 +75,10 @@ std::vector<double> BestSoFar(const fs::path& csv) {
   std::string line;
   if (!std::getline(in, line)) return {};
   const std::vector<std::string> header = CsvFields(line);
-  std::size_t column = header.size();
+  std::size_t column = header.size(), stage = header.size();
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i] == "cost" || header[i] == "value") column = i;
+    if (header[i] == "stage") stage = i;
   }
   if (column == header.size()) return {};
   std::vector<double> best;
@@ -85,6 +86,7 @@ std::vector<double> BestSoFar(const fs::path& csv) {
   while (std::getline(in, line)) {
     const std::vector<std::string> f = CsvFields(line);
     if (f.size() <= column) continue;
+    if (stage < f.size() && f[stage] == "validate") continue;  // re-evaluations, not the optimiser's
     const double v = std::strtod(f[column].c_str(), nullptr);
     if (std::isfinite(v)) b = std::min(b, v);
     best.push_back(b);

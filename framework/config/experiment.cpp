@@ -377,6 +377,19 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
   return composed;
 }
 
+void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
+  d.Add("simulator", &ValidateSettings::simulator,
+        "A preset of configs/simulator in which the best candidates of each attempt are evaluated again "
+        "(the screening simulator is the experiment's 'simulator'); its verdict decides success and the "
+        "feedback, and both costs are recorded. Empty: no validation.");
+  d.Add("top_k", &ValidateSettings::top_k, "Distinct best candidates (by the screening cost) validated per attempt.")
+      .InRange(1, 1000);
+  d.Add("every", &ValidateSettings::every,
+        "Also validate the best candidates after every this many batches (optimiser generations); 0: only at "
+        "the end of each attempt. A candidate is validated once.")
+      .InRange(0, 1000000);
+}
+
 void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
   d.Add("workers", &RunSettings::workers, "Evaluation threads (0: one per CPU of this process or Slurm task).").InRange(0, 4096);
   d.Add("penalty", &RunSettings::penalty, "Cost given to an evaluation that fails (exception or NaN).");
@@ -400,6 +413,7 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
         "nearest candidate (Euclidean, in the optimiser's parameters) of the previous batch, instead of the "
         "problem's initial guess. Deterministic for any number of workers: a batch only sees batches that are "
         "complete. The solver decides what it uses (aula: warm_start, warm_penalty). false: every solve cold.");
+  d.Add("validate", &RunSettings::validate, "The validation stage (off unless validate.simulator names a preset).");
   d.Add("time_limit_s", &RunSettings::time_limit_s,
         "Wall-time limit of the whole run (null: none); the method stops between evaluations and records what it has.")
       .Above(0);
@@ -500,6 +514,51 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
       problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
     }
   }
+  // The validation stage's simulator: a preset, parsed like a simulator section.
+  const ValidateSettings& validate = experiment.settings.run.validate;
+  const ConfigNode* run_node = root.Find("run");
+  const ConfigNode* validate_node = run_node && run_node->IsMap() ? run_node->Find("validate") : nullptr;
+  const ConfigNode* validate_simulator =
+      validate_node && validate_node->IsMap() ? validate_node->Find("simulator") : nullptr;
+  const SourceLocation validate_where =
+      validate_simulator ? validate_simulator->location() : SourceLocation{composed.file.string(), 1, 1};
+  if (!validate.simulator.empty()) {
+    const std::vector<fs::path> roots = ConfigRoots(composed.file);
+    const std::optional<fs::path> preset = FindPreset(roots, "simulator", validate.simulator);
+    if (!preset) {
+      problems.push_back(Diagnostic{validate_where, "run.validate.simulator: unknown simulator preset '" +
+                                                        validate.simulator + "'." +
+                                                        DidYouMean(validate.simulator, PresetNames(roots, "simulator")) +
+                                                        " presets: " + JoinNames(PresetNames(roots, "simulator"))});
+    } else {
+      try {
+        const ConfigNode node = LoadYamlFile(*preset);
+        const ConfigNode* plugin = node.IsMap() ? node.Find("plugin") : nullptr;
+        if (plugin == nullptr || !plugin->IsScalar() || plugin->scalar().empty()) {
+          throw ConfigError(SourceLocation{preset->string(), 1, 1},
+                            "a preset must be a map with 'plugin' and optional 'options'");
+        }
+        const ConfigNode* options = node.Find("options");
+        PluginSelection selection;
+        selection.kind = PluginKind::kSimulator;
+        selection.name = plugin->scalar();
+        selection.where = plugin->location();
+        selection.given = options ? *options : ConfigNode::Null(node.location());
+        const PluginEntry& found = registry.Find(PluginKind::kSimulator, selection.name);
+        selection.library = found.library;
+        selection.library_path = found.library_path;
+        selection.fingerprint = found.fingerprint;
+        const OptionsContext ctx{"options", "simulator/" + selection.name,
+                                 options ? options->location() : node.location()};
+        selection.parsed = found.info->parse(options, ctx);
+        experiment.validation_simulator = std::move(selection);
+      } catch (const PluginError& e) {
+        problems.push_back(Diagnostic{SourceLocation{preset->string(), 1, 1}, e.what()});
+      } catch (const ConfigError& e) {
+        problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+      }
+    }
+  }
   // The sections the method needs.
   if (const PluginSelection* method = experiment.Plugin(PluginKind::kMethod)) {
     std::vector<PluginKind> needs;
@@ -507,6 +566,10 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
       needs = registry.Create<Method>(*method)->Needs();
     } catch (const std::exception& e) {
       problems.push_back(Diagnostic{method->where, e.what()});
+    }
+    if (!validate.simulator.empty() && std::find(needs.begin(), needs.end(), PluginKind::kSimulator) == needs.end()) {
+      problems.push_back(Diagnostic{validate_where, "run.validate.simulator: method '" + method->name +
+                                                        "' simulates nothing, so it has nothing to validate"});
     }
     for (PluginKind kind : needs) {
       const std::string group(PluginKindName(kind));

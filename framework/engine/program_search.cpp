@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <iterator>
+#include <set>
 #include <chrono>
 #include <cmath>
 
@@ -24,6 +26,14 @@ using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A candidate of the validation stage: its screening cost, index, parameters and solutions.
+struct ValidationCandidate {
+  double value;
+  std::int64_t index;
+  std::vector<double> x;
+  std::shared_ptr<const SegmentSolutions> solutions;
+};
 
 // An evaluated candidate whose segment solutions later candidates may start from.
 struct WarmAnchor {
@@ -128,6 +138,13 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
   PlanPipeline pipeline{*environment, *solver, *simulator, *task, run.solve_time_s,
                         run.simulate_time_s ? *run.simulate_time_s : INFINITY};
   if (!run.warm_start) pipeline.max_kept_solution_values = 0;
+  // The validation stage's pipeline: the same plugins with the validation simulator. A validation
+  // starts its solves from the screened candidate's own solutions (cold when run.warm_start is off).
+  PluginPtr<Simulator> validator;
+  if (experiment.validation_simulator) validator = context.registry.Create<Simulator>(*experiment.validation_simulator);
+  const PlanPipeline validation_pipeline{*environment,          *solver,           validator ? *validator : *simulator,
+                                         *task,                 pipeline.solve_time_s, pipeline.simulate_time_s,
+                                         pipeline.max_kept_solution_values};
 
   const Scene& scene = environment->InitialScene();
   const PromptTemplates prompts = PromptTemplates::Load(environment->PromptDirectory());
@@ -233,7 +250,61 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       e.program_s = program_s;
       return e;
     };
+    // The validation stage: the K best distinct candidates so far (by the screening cost, ties by
+    // index), each re-evaluated once in the validation simulator.
+    std::vector<ValidationCandidate> top;
+    std::set<std::int64_t> validated;
+    std::vector<Evaluation> validated_evaluations;
+    std::int64_t batches = 0;
+    auto rank = [&](const std::vector<Evaluation>& batch) {
+      for (const Evaluation& r : batch) {
+        if (!r.ok) continue;
+        if (std::any_of(top.begin(), top.end(), [&r](const ValidationCandidate& c) { return c.x == r.x; })) continue;
+        top.push_back({r.value, r.index, r.x, r.solutions});
+      }
+      std::sort(top.begin(), top.end(), [](const ValidationCandidate& p, const ValidationCandidate& q) {
+        return p.value != q.value ? p.value < q.value : p.index < q.index;
+      });
+      if (top.size() > static_cast<std::size_t>(run.validate.top_k)) top.resize(static_cast<std::size_t>(run.validate.top_k));
+    };
+    auto validate = [&]() {
+      const auto t0 = Clock::now();
+      std::vector<ValidationCandidate> todo;
+      for (const ValidationCandidate& c : top) {
+        if (validated.insert(c.index).second) todo.push_back(c);
+      }
+      if (todo.empty()) return;
+      std::vector<std::vector<double>> xs;
+      for (const ValidationCandidate& c : todo) xs.push_back(c.x);
+      const EvaluationFunction again = [&](const std::vector<double>& x, std::int64_t i) {
+        const ValidationCandidate& c = todo[static_cast<std::size_t>(i)];
+        const auto t1 = Clock::now();
+        const PlanResult plan = program.Plan(x, passing, stop);
+        const double program_s = Since(t1);
+        Evaluation e;
+        if (plan.error) {
+          e.ok = false;
+          e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
+        } else {
+          std::vector<const SegmentSolutions*> warm;
+          if (c.solutions) warm.push_back(c.solutions.get());
+          e = ToEvaluation(EvaluatePlan(validation_pipeline, plan.actions, scene, run.penalty, stop, warm));
+        }
+        e.program_s = program_s;
+        return e;
+      };
+      std::vector<Evaluation> records = evaluator.Evaluate(xs, 0, again, run.penalty);
+      for (std::size_t i = 0; i < records.size(); ++i) {
+        records[i].index = todo[i].index;
+        attempt.validations.push_back({todo[i].index, todo[i].value, records[i].value});
+      }
+      record.AppendEvaluations(a, records, "validate");
+      validated_evaluations.insert(validated_evaluations.end(), std::make_move_iterator(records.begin()),
+                         std::make_move_iterator(records.end()));
+      attempt.validate_s += Since(t0);
+    };
     auto keep = [&](const std::vector<Evaluation>& batch) {
+      if (validator) rank(batch);
       if (run.warm_start) {
         anchors.clear();
         bool best_in_batch = false;
@@ -281,6 +352,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
           Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
                    [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
                      keep(batch);
+                     if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate();
                      progress.Update("attempt " + std::to_string(a) + ": " + std::to_string(o.evaluations()) + "/" +
                                      std::to_string(problem.budget) + " evaluations, best " +
                                      ShortNumberText(o.best().value));
@@ -291,6 +363,21 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       for (const StopReason& sr : r.stop_reasons) attempt.stop_reasons.push_back(sr.name);
       best = r.best_evaluation;
       evaluated = r.has_best;
+    }
+    if (validator && evaluated) {
+      // The validated verdict replaces the screened one: the best validated candidate is the
+      // attempt's best (its cost, outcome and picture).
+      validate();
+      const Evaluation* chosen = nullptr;
+      for (const Evaluation& v : validated_evaluations) {
+        if (chosen == nullptr || v.value < chosen->value) chosen = &v;
+      }
+      if (chosen != nullptr) {
+        for (const ValidationRecord& v : attempt.validations) {
+          if (v.index == chosen->index) attempt.screened_best_cost = v.screened;
+        }
+        best = *chosen;
+      }
     }
     total_evaluations += attempt.evaluations;
     attempt.wall_s = Since(attempt_start);
@@ -352,9 +439,34 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     o["stop_reasons"] = at.stop_reasons;
     o["wall_s"] = at.wall_s;
     o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
+    if (validator) {
+      json candidates = json::array();
+      for (const ValidationRecord& v : at.validations) {
+        candidates.push_back({{"index", v.index},
+                              {"screened_cost", std::isfinite(v.screened) ? json(v.screened) : json(nullptr)},
+                              {"validated_cost", std::isfinite(v.validated) ? json(v.validated) : json(nullptr)}});
+      }
+      o["validation"] = {{"screened_best_cost", std::isfinite(at.screened_best_cost) ? json(at.screened_best_cost) : json(nullptr)},
+                         {"wall_s", at.validate_s},
+                         {"candidates", candidates}};
+    }
     per_attempt.push_back(o);
   }
   result.per_attempt_json = per_attempt.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (validator) {
+    // best_cost and success are the validated verdict; the screening cost of the same candidate
+    // is here, beside the validation simulator that gave the verdict.
+    const double screened = best ? best->screened_best_cost : NAN;
+    const json validation = {
+        {"validation",
+         {{"simulator", run.validate.simulator},
+          {"plugin", experiment.validation_simulator->name},
+          {"top_k", run.validate.top_k},
+          {"every", run.validate.every},
+          {"screened_cost", std::isfinite(screened) ? json(screened) : json(nullptr)},
+          {"validated_cost", best && std::isfinite(best->best_cost) ? json(best->best_cost) : json(nullptr)}}}};
+    result.extra_json = validation.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
   record.WriteResult(result);
   if (answered == 0) {
     outcome.status = "failed";

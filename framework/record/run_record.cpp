@@ -250,7 +250,7 @@ std::string CsvField(std::string_view s) {
   return out + "\"";
 }
 
-void RunRecord::AppendEvaluations(int attempt, const std::vector<Evaluation>& batch) {
+void RunRecord::AppendEvaluations(int attempt, const std::vector<Evaluation>& batch, std::string_view stage) {
   std::string rows;
   for (const Evaluation& r : batch) {
     std::string terms, px;
@@ -263,7 +263,8 @@ void RunRecord::AppendEvaluations(int attempt, const std::vector<Evaluation>& ba
     std::snprintf(violation, sizeof violation, "%.3g", r.violation);
     rows += std::to_string(attempt) + "," + std::to_string(r.index) + "," + NumberText(r.value) + "," +
             (r.ok ? "1" : "0") + "," + (r.solve_status.empty() ? std::string("-") : r.solve_status) + "," + violation +
-            "," + std::to_string(r.solve_iterations) + "," + timing + "," + CsvField(terms) + "," + CsvField(r.error) + "," + CsvField(px) + "\n";
+            "," + std::to_string(r.solve_iterations) + "," + timing + "," + CsvField(terms) + "," + CsvField(r.error) + "," + CsvField(px) + "," +
+            CsvField(stage) + "\n";
   }
   std::fputs(rows.c_str(), csv_);
   std::fflush(csv_);

@@ -97,6 +97,11 @@ TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
       {"defaults: {optimizer: cmaez}\n", {}, ":1:23: unknown optimizer preset 'cmaez'. Did you mean 'cmaes'? "
                                              "Available optimizer presets: cmaes, random_search"},
       {"defaults: {optimizer: cmaes}\n", {"seed"}, "command-line override 'seed': an override must have the form"},
+      // The validation stage: a simulator preset that does not exist, and a method that simulates nothing.
+      {"defaults: {optimizer: cmaes}\nrun: {validate: {simulator: mujocco}}\n", {},
+       ":2:29: run.validate.simulator: unknown simulator preset 'mujocco'."},
+      {"defaults: {optimizer: cmaes}\nrun: {validate: {simulator: kinematic}}\n", {},
+       ":2:29: run.validate.simulator: method 'bbo' simulates nothing, so it has nothing to validate"},
       {"defaults: {optimizer: cmaes}\n", {"seed=x"}, "command-line override 'seed=x': 'seed': expected an integer"},
       // Hostile configs: empty or null plugin selections, infinite numbers, alias bombs.
       {"defaults: {optimizer: cmaes}\n", {"optimizer="}, "command-line override 'optimizer=': 'optimizer' is empty"},

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -157,6 +159,56 @@ TEST_F(MetaLoop, WarmStartsSaveSolverIterationsAfterTheFirstBatch) {
   }
   EXPECT_GT(cold_iterations, 0);
   EXPECT_LT(warm_iterations, 0.8 * cold_iterations);
+}
+
+// The validation stage: the best distinct candidates are evaluated again in the validation
+// simulator (a preset of the experiment's configs); the attempt's verdict is the best validated
+// cost, beside its screening cost, and evaluations.csv holds the re-evaluations as stage
+// "validate" rows with the index of the candidate they validate.
+TEST_F(MetaLoop, TheValidationStageDecidesTheVerdict) {
+  CopyPresets();
+  dir_.Write("configs/simulator/strict.yaml", "plugin: kinematic\noptions: {contact_tolerance: 1.0e-5}\n");
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 30));
+  const fs::path out = dir_.path() / "run";
+  const auto r = RunCli({"--quiet", "run", config.string(), "run.validate.simulator=strict", "run.validate.top_k=3",
+                         "method.options.max_feedbacks=0", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto result = nlohmann::json::parse(ReadFile(out / "result.json"));
+  ASSERT_TRUE(result.contains("validation")) << result.dump();
+  EXPECT_EQ(result["validation"]["simulator"], "strict");
+  EXPECT_EQ(result["validation"]["plugin"], "kinematic");
+  const auto& candidates = result["per_attempt"][0]["validation"]["candidates"];
+  ASSERT_EQ(candidates.size(), 3u);
+  double best_validated = INFINITY, screened_of_best = NAN;
+  for (const auto& c : candidates) {
+    if (c["validated_cost"].get<double>() < best_validated) {
+      best_validated = c["validated_cost"].get<double>();
+      screened_of_best = c["screened_cost"].get<double>();
+    }
+  }
+  EXPECT_EQ(result["best_cost"].get<double>(), best_validated);
+  EXPECT_EQ(result["validation"]["validated_cost"].get<double>(), best_validated);
+  EXPECT_EQ(result["validation"]["screened_cost"].get<double>(), screened_of_best);
+  EXPECT_EQ(result["evaluations"], 30);  // the optimiser's; validations are not counted
+
+  // Rows: 30 screened, then 3 validations of screened candidates (same index, same parameters).
+  std::ifstream csv(out / "evaluations.csv");
+  std::vector<std::vector<std::string>> screen, again;
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_TRUE(header.size() > 6 && header.substr(header.size() - 6) == ",stage") << header;
+  for (const auto& row : Rows(out / "evaluations.csv")) {
+    if (row.back() == "screen") screen.push_back(row);
+    if (row.back() == "validate") again.push_back(row);
+  }
+  ASSERT_EQ(screen.size(), 30u);
+  ASSERT_EQ(again.size(), 3u);
+  for (const auto& v : again) {
+    const auto it = std::find_if(screen.begin(), screen.end(), [&v](const auto& s) { return s[1] == v[1]; });
+    ASSERT_NE(it, screen.end()) << "validated index " << v[1];
+    EXPECT_EQ((*it)[it->size() - 2], v[v.size() - 2]) << "the same parameters";
+  }
 }
 
 // A run whose LLM never answered did not run the method: it ends "failed", with a non-zero exit,

@@ -70,6 +70,15 @@ ComposedConfig ComposeExperiment(const std::filesystem::path& file,
 
 /// How the host runs an experiment, whatever the method: threads, the penalty of a failed
 /// evaluation, and the limits of the untrusted program and of each long call.
+/// The validation stage: the best candidates of each attempt re-evaluated in a second simulator
+/// (usually a more faithful one), whose verdict decides success and the feedback.
+struct ValidateSettings {
+  std::string simulator;  ///< a preset of configs/simulator; "" = no validation
+  int top_k = 3;          ///< distinct best candidates (by the screening cost) validated per attempt
+  int every = 0;          ///< also after every this many batches (0: at the end of each attempt only)
+  static void Declare(OptionsDeclaration<ValidateSettings>& d);
+};
+
 struct RunSettings {
   int workers = 0;             ///< evaluation threads; 0 = one per core
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
@@ -83,6 +92,7 @@ struct RunSettings {
   std::optional<double> simulate_time_s;  ///< wall-time limit of one simulation (null: none)
   std::optional<double> time_limit_s;     ///< wall-time limit of the whole run (null: none)
   bool warm_start = true;  ///< segment solves start from the nearest candidate of the previous batch
+  ValidateSettings validate;
   static void Declare(OptionsDeclaration<RunSettings>& d);
 };
 
@@ -101,6 +111,9 @@ struct Experiment {
   ExperimentSettings settings;
   std::map<PluginKind, PluginSelection> plugins;  ///< the method and every kind it needs
   ConfigNode resolved;  ///< the composed config with every plugin's options complete
+  /// The validation stage's simulator (run.validate.simulator's preset, options parsed); none
+  /// when the run does not validate.
+  std::optional<PluginSelection> validation_simulator;
 
   const PluginSelection* Plugin(PluginKind kind) const;
   /// The method plugin's name.

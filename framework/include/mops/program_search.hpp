@@ -3,6 +3,7 @@
 // and the feedback builder. A method plugin picks the settings and calls RunProgramSearch.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -69,6 +70,12 @@ class ProgramSearchMethod : public Method {
 };
 
 /// What one attempt left.
+/// One candidate of the validation stage: its index, its screening cost and its validated cost.
+struct ValidationRecord {
+  std::int64_t index = 0;
+  double screened = 0, validated = 0;
+};
+
 struct AttemptSummary {
   int number = 0;
   std::string status = "not_run";  ///< ok, llm_error, no_code, program_error, stopped
@@ -83,6 +90,9 @@ struct AttemptSummary {
   Evaluation best;                   ///< the best evaluation, as it was (never recomputed)
   bool has_best = false;             ///< an evaluation whose program ran (its plan may not have compiled)
   double wall_s = 0, program_s = 0, solve_s = 0, simulate_s = 0, cost_s = 0;
+  std::vector<ValidationRecord> validations;  ///< the validation stage's candidates, in order
+  double screened_best_cost = NAN;            ///< with validation: the best's screening cost
+  double validate_s = 0;                      ///< wall time of the validation stage
 };
 
 /// The feedback message's facts about an attempt that missed its target: its best parameters,

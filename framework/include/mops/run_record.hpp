@@ -87,7 +87,7 @@ struct RunResult {
 /// The columns of evaluations.csv, the same for every method.
 inline constexpr const char* kEvaluationsHeader =
     "attempt,index,cost,ok,solve_status,violation,solve_iterations,seconds,program_s,compile_s,solve_s,simulate_s,cost_s,terms,error,"
-    "params\n";
+    "params,stage\n";
 
 /// The record of one run: provenance in run.json (rewritten atomically at every state change),
 /// one row per evaluation in evaluations.csv, the result in result.json.
@@ -105,7 +105,9 @@ class RunRecord {
 
   /// Appends one row per evaluation (every number with full precision, timings in seconds), and
   /// flushes, so a killed run keeps what it evaluated.
-  void AppendEvaluations(int attempt, const std::vector<Evaluation>& batch);
+  /// `stage`: "screen" for the optimiser's evaluations, "validate" for the validation stage's
+  /// re-evaluations (same index as the candidate they validate).
+  void AppendEvaluations(int attempt, const std::vector<Evaluation>& batch, std::string_view stage = "screen");
   /// Writes result.json; its text is also run.json's summary when the run finishes.
   void WriteResult(const RunResult& result);
   const std::string& result_json() const { return result_json_; }
