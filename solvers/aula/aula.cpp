@@ -47,6 +47,7 @@ struct AulaOptions {
   SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
   bool warm_start = true;
   WarmPenalty warm_penalty = WarmPenalty::kInitial;
+  bool warm_multipliers = true;
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
   double trust_region_radius = 1e6;
@@ -125,6 +126,8 @@ struct AulaOptions {
           "Use a warm start when the caller gives one (the host does when run.warm_start is on): its "
           "trajectory instead of the problem's initial guess and, when their count matches, its multipliers. "
           "false: every solve starts cold.");
+    d.Add("warm_multipliers", &AulaOptions::warm_multipliers,
+          "Take a warm start's multipliers too (false: its trajectory only, multipliers from zero).");
     d.Add("warm_penalty", &AulaOptions::warm_penalty, {{"initial", WarmPenalty::kInitial}, {"final", WarmPenalty::kFinal}},
           "The penalty a warm-started solve begins with: initial (mu0, as a cold solve) or final (the one "
           "the warm start's solve ended at, with its multipliers: a solution of a nearby problem is then "
@@ -467,7 +470,7 @@ class Aula final : public TrajectorySolver {
         total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
     }
     std::vector<double> multipliers(total_rows, 0.0);
-    if (warm_x && warm->multipliers && warm->multipliers->size() == total_rows) {
+    if (warm_x && options_.warm_multipliers && warm->multipliers && warm->multipliers->size() == total_rows) {
       multipliers = *warm->multipliers;
       if (options_.warm_penalty == WarmPenalty::kFinal && warm->penalty > 0)
         state.mu = std::min(warm->penalty, options_.mu_max);
