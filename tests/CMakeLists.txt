@@ -50,7 +50,7 @@ function(mops_test_executable name)
   add_executable(${name} ${ARGN})
   mops_sanitizer_defaults(${name})
   target_link_libraries(${name} PRIVATE mops_test_support GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
-  add_dependencies(${name} ${fixture_targets} mops mops-program-worker mops_llm_openai mops_llm_replay mops_solver_aula mops_solver_ipopt mops_environment_draw mops_simulator_kinematic mops_method_mops mops_method_proc3s mops_method_cap mops_method_bbo mops_task_star mops_task_pentagon mops_task_hash mops_environment_push mops_environment_push_wall mops_simulator_mujoco mops_task_push_circle mops_task_push_line mops_task_push_wall mops_optimizer_cmaes mops_optimizer_hill_climbing
+  add_dependencies(${name} ${fixture_targets} mops mops-program-worker mops_llm_openai mops_llm_replay mops_solver_aula mops_solver_ipopt mops_environment_draw mops_simulator_kinematic mops_method_mops mops_method_proc3s mops_method_cap mops_method_bbo mops_task_star mops_task_pentagon mops_task_hash mops_environment_push mops_environment_push_wall mops_simulator_mujoco mops_simulator_simbody mops_task_push_circle mops_task_push_line mops_task_push_wall mops_optimizer_cmaes mops_optimizer_hill_climbing
                    mops_optimizer_random_search)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
@@ -73,7 +73,8 @@ mops_test_executable(mops_unit_tests
   unit/draw_pipeline_test.cpp
   unit/program_search_test.cpp
   unit/hostile_worker_test.cpp
-  unit/push_test.cpp)
+  unit/push_test.cpp
+  unit/simbody_test.cpp)
 
 target_link_libraries(mops_unit_tests PRIVATE mops::draw mops::push)
 
