@@ -19,6 +19,7 @@ packages=(
   libcurl4-openssl-dev                    # the openai LLM backend
   libcairo2-dev                           # camera images of drawings and of table scenes
   libmujoco-dev                           # the mujoco simulator (pushing)
+  libsimbody-dev                          # the simbody simulator (the arm's dynamics, the pen in contact)
   gnuplot-nox                             # cost plots
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   python3-cmaes python3-yaml valgrind     # benchmarks/ (run with /usr/bin/python3; --callgrind)

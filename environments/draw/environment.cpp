@@ -28,6 +28,7 @@ enum class StrokeSource { kExecuted, kCommanded };
 struct DrawOptions {
   StrokeSource stroke_source = StrokeSource::kExecuted;
   double ink_height = 0.001;
+  double min_ink_force = 0;
   int travel_steps = 10;
   int stroke_steps = 10;
   double dt = 0.1;
@@ -40,6 +41,11 @@ struct DrawOptions {
           {{"executed", StrokeSource::kExecuted}, {"commanded", StrokeSource::kCommanded}},
           "executed: the ink the pen really left; commanded: the actions' endpoints (the reference's behaviour).");
     d.Add("ink_height", &DrawOptions::ink_height, "Strokes are seen this far above the board surface (m).").AtLeast(0);
+    d.Add("min_ink_force", &DrawOptions::min_ink_force,
+          "A step of the pen's contact leaves ink only while its normal force exceeds this (N), where the "
+          "simulator knows the force (simbody, mujoco); 0: any contact inks. A pen that lifts or skids then "
+          "shows as a broken stroke.")
+        .AtLeast(0);
     d.Add("travel_steps", &DrawOptions::travel_steps, "Steps to reach the start of a line.").InRange(2, 1000);
     d.Add("stroke_steps", &DrawOptions::stroke_steps, "Steps along a line.").InRange(2, 1000);
     d.Add("dt", &DrawOptions::dt, "Seconds between steps.").Above(0);
@@ -51,7 +57,8 @@ struct DrawOptions {
 
 class DrawEnvironment final : public Environment {
  public:
-  explicit DrawEnvironment(const DrawOptions& o) : stroke_source_(o.stroke_source), ink_height_(o.ink_height) {
+  explicit DrawEnvironment(const DrawOptions& o)
+      : stroke_source_(o.stroke_source), ink_height_(o.ink_height), min_ink_force_(o.min_ink_force) {
     skill_.travel_steps = o.travel_steps;
     skill_.stroke_steps = o.stroke_steps;
     skill_.dt = o.dt;
@@ -182,7 +189,11 @@ class DrawEnvironment final : public Environment {
     }
     for (const ContactInterval& c : rollout.contacts) {
       if (c.a != kPen || c.b != kSurface) continue;
-      for (int t = std::max(0, c.first_step); t <= std::min(steps - 1, c.last_step); ++t) contact[t] = 1;
+      for (int t = std::max(0, c.first_step); t <= std::min(steps - 1, c.last_step); ++t) {
+        const std::size_t k = static_cast<std::size_t>(t - c.first_step);
+        const bool pressed = c.normal_force.size() <= k || c.normal_force[k] > min_ink_force_;
+        if (pressed) contact[t] = 1;
+      }
     }
     auto action_at = [&](int step) {
       for (std::size_t i = 0; i < plan.steps.size(); ++i) {
@@ -271,6 +282,7 @@ class DrawEnvironment final : public Environment {
 
   StrokeSource stroke_source_;
   double ink_height_;
+  double min_ink_force_;
   Board board_;
   DrawSkillOptions skill_;
   Scene scene_;

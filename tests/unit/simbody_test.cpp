@@ -107,6 +107,11 @@ TEST(Simbody, TheStarIsDrawnWithAPenInContact) {
               e.rollout.max_tracking_error, e.cost.total, e.rollout.message.c_str());
   EXPECT_GE(e.rollout.contacts.size(), 10u);
   EXPECT_GT(peak, 0);
+  // The draw environment inks only where the pen presses harder than min_ink_force: above the peak,
+  // the same rollout leaves no stroke.
+  auto strict = Make<Environment>("draw", "{min_ink_force: " + std::to_string(2 * peak) + "}");
+  const auto none = strict->Interpret(env->InitialScene(), e.execution, e.rollout);
+  EXPECT_TRUE(dynamic_cast<const draw::DrawOutcome&>(*none).strokes.empty());
 }
 
 }  // namespace
