@@ -122,6 +122,32 @@ SolveResult TrajectorySolver::Solve(const TrajectoryProblem& problem, const Warm
   return result;
 }
 
+Eigen::VectorXd ServoReference::Waypoint(int k) const {
+  if (k < 0) return start_;
+  return Eigen::Map<const Eigen::VectorXd>(path_.row(std::min(k, path_.steps - 1)), path_.dofs);
+}
+
+Eigen::VectorXd ServoReference::Tangent(int k) const {
+  if (k < 0 || k >= path_.steps - 1) return Eigen::VectorXd::Zero(start_.size());
+  return (Waypoint(k + 1) - Waypoint(k - 1)) / (2 * path_.dt);
+}
+
+void ServoReference::At(double time, Eigen::VectorXd* q, Eigen::VectorXd* v) const {
+  const int T = path_.steps;
+  const double dt = path_.dt;
+  if (time >= T * dt) {
+    *q = Waypoint(T - 1);
+    v->setZero(start_.size());
+    return;
+  }
+  const int k = std::clamp(static_cast<int>(std::floor(time / dt)), 0, T - 1) - 1;  // segment [k, k+1]
+  const double s = std::clamp((time - (k + 1) * dt) / dt, 0.0, 1.0);
+  const Eigen::VectorXd p0 = Waypoint(k), p1 = Waypoint(k + 1), m0 = Tangent(k) * dt, m1 = Tangent(k + 1) * dt;
+  const double s2 = s * s, s3 = s2 * s;
+  *q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
+  *v = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / dt;
+}
+
 std::string_view ToString(SimulationStatus status) {
   switch (status) {
     case SimulationStatus::kNotSet: return "not_set";

@@ -226,28 +226,7 @@ class Mujoco final : public Simulator {
     const double h = dt / substeps;
     m->opt.timestep = h;  // this thread's copy of the model
     Eigen::VectorXd q_ref(n), v_ref(n);
-    auto waypoint = [&](int k) -> Eigen::VectorXd {  // q at time (k + 1) dt; k = -1: the start
-      if (k < 0) return scene.q();
-      return Eigen::Map<const Eigen::VectorXd>(trajectory.row(std::min(k, T - 1)), n);
-    };
-    // Cubic Hermite reference through the waypoints (Catmull-Rom tangents, zero at both ends).
-    auto tangent = [&](int k) -> Eigen::VectorXd {
-      if (k < 0 || k >= T - 1) return Eigen::VectorXd::Zero(n);
-      return (waypoint(k + 1) - waypoint(k - 1)) / (2 * dt);
-    };
-    auto reference = [&](double time) {
-      if (time >= T * dt) {
-        q_ref = waypoint(T - 1);
-        v_ref.setZero();
-        return;
-      }
-      const int k = std::clamp(static_cast<int>(std::floor(time / dt)), 0, T - 1) - 1;  // segment [k, k+1]
-      const double s = std::clamp((time - (k + 1) * dt) / dt, 0.0, 1.0);
-      const Eigen::VectorXd p0 = waypoint(k), p1 = waypoint(k + 1), m0 = tangent(k) * dt, m1 = tangent(k + 1) * dt;
-      const double s2 = s * s, s3 = s2 * s;
-      q_ref = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
-      v_ref = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / dt;
-    };
+    const ServoReference reference(scene.q(), trajectory);
 
     rollout->executed.dofs = n;
     rollout->executed.dt = dt;
@@ -337,7 +316,7 @@ class Mujoco final : public Simulator {
     bool woke = false;
     std::vector<char> saturated(static_cast<std::size_t>(n), 0);
     auto physics_step = [&](double time) {
-      reference(time);
+      reference.At(time, &q_ref, &v_ref);
       mj_step1(m, d);
       // The servo torque kp (q_ref - q) + kv (v_ref - v), clamped at the joint's effort. Unclamped,
       // its damping part is joint damping (the integrators treat it implicitly) and the motor gives
@@ -402,7 +381,7 @@ class Mujoco final : public Simulator {
       const Eigen::VectorXd q = current_q();
       rollout->executed.q.insert(rollout->executed.q.end(), q.data(), q.data() + n);
       ++rollout->executed.steps;
-      max_error = std::max(max_error, (q - waypoint(t)).cwiseAbs().maxCoeff());
+      max_error = std::max(max_error, (q - Eigen::Map<const Eigen::VectorXd>(trajectory.row(t), n)).cwiseAbs().maxCoeff());
       rollout->joint_torques.insert(rollout->joint_torques.end(), torque.data(), torque.data() + n);
       for (std::size_t i = 0; i < observe.frames.size(); ++i) rollout->traces[i].poses.push_back(world_pose(observe.frames[i], q));
       for (std::size_t c = 0; c < observe.contact_pairs.size(); ++c) {

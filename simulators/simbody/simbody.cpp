@@ -89,40 +89,6 @@ void SetMass(const LinkInertial& in, simbody_arm::Link* l) {
   l->inertia = I_com + in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
 }
 
-// Where the servo is told to be at any time: a cubic Hermite through the waypoints (Catmull-Rom
-// tangents, zero at both ends), the start at t = 0 and waypoint k at (k + 1) dt.
-class Reference {
- public:
-  Reference(const Eigen::VectorXd& start, const Trajectory& path) : start_(start), path_(path) {}
-  void At(double time, Eigen::VectorXd* q, Eigen::VectorXd* v) const {
-    const int T = path_.steps;
-    const double dt = path_.dt;
-    if (time >= T * dt) {
-      *q = Waypoint(T - 1);
-      v->setZero(start_.size());
-      return;
-    }
-    const int k = std::clamp(static_cast<int>(std::floor(time / dt)), 0, T - 1) - 1;
-    const double s = std::clamp((time - (k + 1) * dt) / dt, 0.0, 1.0);
-    const Eigen::VectorXd p0 = Waypoint(k), p1 = Waypoint(k + 1), m0 = Tangent(k) * dt, m1 = Tangent(k + 1) * dt;
-    const double s2 = s * s, s3 = s2 * s;
-    *q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
-    *v = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / dt;
-  }
-
- private:
-  Eigen::VectorXd Waypoint(int k) const {
-    if (k < 0) return start_;
-    return Eigen::Map<const Eigen::VectorXd>(path_.row(std::min(k, path_.steps - 1)), path_.dofs);
-  }
-  Eigen::VectorXd Tangent(int k) const {
-    if (k < 0 || k >= path_.steps - 1) return Eigen::VectorXd::Zero(start_.size());
-    return (Waypoint(k + 1) - Waypoint(k - 1)) / (2 * path_.dt);
-  }
-  Eigen::VectorXd start_;
-  const Trajectory& path_;
-};
-
 // A robot frame observed in contact with a static surface: its sphere and the half-space.
 struct Touch {
   std::size_t pair = 0;
@@ -225,7 +191,7 @@ class Simbody final : public Simulator {
     settings.transition_velocity = o_.transition_velocity;
     Eigen::VectorXd effort(n);
     for (int k = 0; k < n; ++k) effort[k] = std::isfinite(robot.DofJoint(k).effort) ? robot.DofJoint(k).effort : INFINITY;
-    const Reference reference(scene.q(), trajectory);
+    const ServoReference reference(scene.q(), trajectory);
     simbody_arm::Arm arm(links, spheres, half_spaces, settings, effort, scene.q(),
                          [&reference](double t, Eigen::VectorXd* q, Eigen::VectorXd* v) { reference.At(t, q, v); });
 

@@ -71,6 +71,23 @@ struct Rollout {
   void Append(const Rollout& next);
 };
 
+/// Where a servoed robot is told to be while it plays a trajectory: a cubic Hermite curve through
+/// `start` at t = 0 and waypoint k at (k + 1) dt, with Catmull-Rom tangents (zero at both ends),
+/// held at the last waypoint afterwards. For the dynamic simulators' joint servos. `path` must
+/// outlive it.
+class ServoReference {
+ public:
+  ServoReference(const Eigen::VectorXd& start, const Trajectory& path) : start_(start), path_(path) {}
+  /// Position and velocity at `time` (s).
+  void At(double time, Eigen::VectorXd* q, Eigen::VectorXd* v) const;
+
+ private:
+  Eigen::VectorXd Waypoint(int k) const;
+  Eigen::VectorXd Tangent(int k) const;
+  Eigen::VectorXd start_;
+  const Trajectory& path_;
+};
+
 /// Simulate is const and thread-safe (parallel evaluation). The base checks the trajectory's shape
 /// and the observation's names, times the call, and checks a status was set.
 class Simulator : public PluginObject {
