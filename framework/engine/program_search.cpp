@@ -236,7 +236,8 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     double best_anchor_value = INFINITY;
 
     // One evaluation: plan -> compile -> solve and simulate per segment -> outcome -> cost.
-    const EvaluationFunction evaluate = [&](const std::vector<double>& x, std::int64_t) {
+    auto evaluate_in = [&](const PlanPipeline& through, const std::vector<double>& x,
+                           const std::vector<const SegmentSolutions*>& warm) {
       const auto t0 = Clock::now();
       const PlanResult plan = program.Plan(x, passing, stop);
       const double program_s = Since(t0);
@@ -245,10 +246,13 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         e.ok = false;
         e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
       } else {
-        e = ToEvaluation(EvaluatePlan(pipeline, plan.actions, scene, run.penalty, stop, NearestFirst(anchors, x)));
+        e = ToEvaluation(EvaluatePlan(through, plan.actions, scene, run.penalty, stop, warm));
       }
       e.program_s = program_s;
       return e;
+    };
+    const EvaluationFunction evaluate = [&](const std::vector<double>& x, std::int64_t) {
+      return evaluate_in(pipeline, x, NearestFirst(anchors, x));
     };
     // The validation stage: the K best distinct candidates so far (by the screening cost, ties by
     // index), each re-evaluated once in the validation simulator.
@@ -278,20 +282,9 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       for (const ValidationCandidate& c : todo) xs.push_back(c.x);
       const EvaluationFunction again = [&](const std::vector<double>& x, std::int64_t i) {
         const ValidationCandidate& c = todo[static_cast<std::size_t>(i)];
-        const auto t1 = Clock::now();
-        const PlanResult plan = program.Plan(x, passing, stop);
-        const double program_s = Since(t1);
-        Evaluation e;
-        if (plan.error) {
-          e.ok = false;
-          e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
-        } else {
-          std::vector<const SegmentSolutions*> warm;
-          if (c.solutions) warm.push_back(c.solutions.get());
-          e = ToEvaluation(EvaluatePlan(validation_pipeline, plan.actions, scene, run.penalty, stop, warm));
-        }
-        e.program_s = program_s;
-        return e;
+        std::vector<const SegmentSolutions*> warm;
+        if (c.solutions) warm.push_back(c.solutions.get());
+        return evaluate_in(validation_pipeline, x, warm);
       };
       std::vector<Evaluation> records = evaluator.Evaluate(xs, 0, again, run.penalty);
       for (std::size_t i = 0; i < records.size(); ++i) {
