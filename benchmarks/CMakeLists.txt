@@ -20,3 +20,8 @@ add_executable(mops_bench_warm_start warm_start.cpp)
 target_link_libraries(mops_bench_warm_start PRIVATE mops::framework mops::draw)
 add_dependencies(mops_bench_warm_start mops_solver_aula)
 set_target_properties(mops_bench_warm_start PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")
+
+add_executable(mops_bench_simbody_star simbody_star.cpp)
+target_link_libraries(mops_bench_simbody_star PRIVATE mops::framework mops::draw)
+add_dependencies(mops_bench_simbody_star mops_solver_aula mops_simulator_kinematic mops_simulator_simbody mops_environment_draw mops_task_star)
+set_target_properties(mops_bench_simbody_star PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/benchmarks")
