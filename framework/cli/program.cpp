@@ -2,6 +2,8 @@
 // output by hand.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -33,6 +35,7 @@ struct ProgramRun {
   std::vector<std::string> skills;
   std::string params;
   double cpu_seconds = 2.0;
+  std::string json;  // --json: where to write the evaluation as JSON
 };
 
 std::string Num(double v) {
@@ -216,6 +219,35 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
     std::cout << "\n";
     for (const auto& [name, value] : e.cost.terms) std::cout << "  " << name << " " << Num(value) << "\n";
     if (!e.error.empty()) std::cout << "problem: " << e.error << "\n";
+    if (!r.json.empty()) {
+      // For scripts (benchmarks/fidelity_draw.py): the cost, the outcome, and what the rollout says
+      // of the arm — its largest torque as a fraction of the joint's effort, its tracking error,
+      // the largest contact force.
+      using json = nlohmann::ordered_json;
+      auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+      const RobotModel& robot = environment->InitialScene().robot();
+      double torque_ratio = 0, peak_force = 0;
+      const int n = robot.dofs();
+      for (std::size_t i = 0; n > 0 && i < e.rollout.joint_torques.size(); ++i) {
+        const double effort = robot.DofJoint(static_cast<int>(i % static_cast<std::size_t>(n))).effort;
+        if (std::isfinite(effort) && effort > 0) torque_ratio = std::max(torque_ratio, std::abs(e.rollout.joint_torques[i]) / effort);
+      }
+      for (const ContactInterval& c : e.rollout.contacts) {
+        for (double f : c.normal_force) peak_force = std::max(peak_force, f);
+      }
+      json out = {{"cost", number(e.cost.total)}, {"terms", json::object()}, {"error", e.error},
+                  {"outcome", e.outcome ? json::parse(e.outcome->ToJson()) : json(nullptr)},
+                  {"max_tracking_error", e.rollout.max_tracking_error}, {"peak_torque_ratio", torque_ratio},
+                  {"peak_contact_force", peak_force}, {"solve_s", e.solve_s}, {"simulate_s", e.simulate_s},
+                  {"simulator_message", e.rollout.message}};
+      for (const auto& [name, value] : e.cost.terms) out["terms"][name] = number(value);
+      try {
+        WriteFileAtomic(r.json, out.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+      } catch (const std::exception& ex) {
+        std::cerr << "error: cannot write " << r.json << ": " << ex.what() << "\n";
+        return 1;
+      }
+    }
   }
   return 0;
 }
@@ -255,6 +287,9 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
   run->add_option("--skills", options.skills, "Allowed action names (default: any)")->delimiter(',');
   run->add_option("--params", options.params, "JSON: the flat parameter vector, or the program's own structure");
   run->add_option("--cpu-seconds", options.cpu_seconds, "CPU limit per call")->capture_default_str();
+  run->add_option("--json", options.json,
+                  "With --task: also write the evaluation as JSON (cost, terms, outcome, peak torque ratio, tracking "
+                  "error, peak contact force) to this file");
   run->callback([&flags, exit_code] {
     SetLogLevel(flags.quiet ? LogLevel::kError : flags.verbose ? LogLevel::kDebug : LogLevel::kInfo);
     try {
