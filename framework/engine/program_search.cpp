@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <iterator>
-#include <set>
 #include <chrono>
 #include <cmath>
+#include <iterator>
+#include <set>
 
 #include "mops/environment.hpp"
 #include "mops/error.hpp"
@@ -293,7 +293,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       }
       record.AppendEvaluations(a, records, "validate");
       validated_evaluations.insert(validated_evaluations.end(), std::make_move_iterator(records.begin()),
-                         std::make_move_iterator(records.end()));
+                                   std::make_move_iterator(records.end()));
       attempt.validate_s += Since(t0);
     };
     auto keep = [&](const std::vector<Evaluation>& batch) {
