@@ -141,6 +141,7 @@ Arm::Arm(const std::vector<Link>& links, const std::vector<Sphere>& spheres, con
   m.integrator = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(m.system);
   m.integrator->setAccuracy(s.accuracy);
   m.integrator->setMaximumStepSize(s.max_step);
+  m.integrator->setInternalStepLimit(500);  // stepTo returns every 500 steps: the stop condition is asked
   m.stepper = std::make_unique<SimTK::TimeStepper>(m.system, *m.integrator);
   m.stepper->initialize(state);
 }
@@ -149,9 +150,11 @@ Arm::~Arm() = default;
 
 const std::vector<double>& Arm::kp() const { return impl_->servo.kp; }
 
-void Arm::StepTo(double t, Sample* sample) {
+bool Arm::StepTo(double t, Sample* sample, const std::function<bool()>& stop) {
   Impl& m = *impl_;
-  m.stepper->stepTo(t);
+  while (m.stepper->stepTo(t) == SimTK::Integrator::ReachedStepLimit) {
+    if (stop()) return false;
+  }
   const SimTK::State& state = m.integrator->getState();
   m.system.realize(state, SimTK::Stage::Dynamics);
   const int n = static_cast<int>(m.servo.joints.size());
@@ -167,6 +170,7 @@ void Arm::StepTo(double t, Sample* sample) {
     sample->contact_points.push_back(FromVec(f.getContactPoint()));
     sample->forces_on_spheres.push_back(FromVec(f.getForceOnSurface2()[1]));
   }
+  return true;
 }
 
 }  // namespace mops::simbody_arm

@@ -63,8 +63,9 @@ class Arm {
   Arm(const Arm&) = delete;
   Arm& operator=(const Arm&) = delete;
 
-  /// Integrates to time `t` and samples the state there.
-  void StepTo(double t, Sample* sample);
+  /// Integrates to time `t` and samples the state there. `stop` is asked every few hundred internal
+  /// steps (a stiff contact can make them tiny); when it says true, returns false unsampled.
+  bool StepTo(double t, Sample* sample, const std::function<bool()>& stop);
   /// The servo gains it chose (for tests).
   const std::vector<double>& kp() const;
 

@@ -212,7 +212,11 @@ class Simbody final : public Simulator {
         rollout->message = "stopped at step " + std::to_string(t);
         return;
       }
-      arm.StepTo((t + 1) * trajectory.dt, &sample);
+      if (!arm.StepTo((t + 1) * trajectory.dt, &sample, [&stop] { return stop.StopRequested(); })) {
+        rollout->status = SimulationStatus::kStopped;
+        rollout->message = "stopped at step " + std::to_string(t);
+        return;
+      }
       q = sample.q;
       if (!q.allFinite()) {
         rollout->status = SimulationStatus::kDiverged;

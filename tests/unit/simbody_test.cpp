@@ -87,6 +87,16 @@ TEST(Simbody, APressedSphereSettlesAtTheHertzForce) {
   EXPECT_NEAR(c.normal_force.back(), hertz, 0.02 * hertz) << "penetration " << x;
 }
 
+// The stop condition ends a simulation between steps (Ctrl-C, the run's time limit).
+TEST(Simbody, AStopConditionEndsTheSimulation) {
+  const auto sim = Make<Simulator>("simbody");
+  const Scene scene(LoadPanda(), PandaBase(), PandaHome());
+  const StopCondition stop = StopCondition::Cancellable();
+  stop.RequestStop();
+  const Rollout r = sim->Simulate(scene, Hold(PandaHome(), 200, 0.05), Observation{}, stop);
+  EXPECT_EQ(r.status, SimulationStatus::kStopped) << r.message;
+}
+
 // The star through the draw pipeline on simbody: the pen touches the board on every line, with a
 // force, and the strokes are scored as the kinematic ones are.
 TEST(Simbody, TheStarIsDrawnWithAPenInContact) {
