@@ -7,8 +7,6 @@
 // ratios. Instruction counts: run it under callgrind with repeats 1 (see README.md).
 //
 //   build/benchmarks/mops_bench_push_action [repeats]
-#include <time.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -16,16 +14,13 @@
 #include "mops/config_node.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "mops/registry.hpp"
+#include "thread_cpu.hpp"
 
 using namespace mops;
 
 namespace {
 
-double CpuSeconds() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+double CpuSeconds() { return bench::ThreadCpuSeconds(); }
 
 // A fixed amount of integer work: 2e8 steps of a xorshift generator.
 double FixedLoopSeconds() {

@@ -6,8 +6,6 @@
 // largest tracking error.
 //
 //   build/benchmarks/mops_bench_simbody_star [servo_frequency ...]   (default: 10 30)
-#include <time.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -17,16 +15,13 @@
 #include "mops/draw/skill.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "mops/registry.hpp"
+#include "thread_cpu.hpp"
 
 using namespace mops;
 
 namespace {
 
-double CpuSeconds() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+double CpuSeconds() { return bench::ThreadCpuSeconds(); }
 
 }  // namespace
 
