@@ -437,6 +437,30 @@ const PluginSelection* Experiment::Plugin(PluginKind kind) const {
   return it == plugins.end() ? nullptr : &it->second;
 }
 
+namespace {
+
+// The plugin `plugin` names, with its options (the `options` entry of `section`, which `path`
+// names in messages) parsed against its schema. Throws PluginError or ConfigError.
+PluginSelection Select(const PluginRegistry& registry, PluginKind kind, const ConfigNode& plugin,
+                       const ConfigNode& section, const std::string& path) {
+  PluginSelection selection;
+  selection.kind = kind;
+  selection.name = plugin.scalar();
+  selection.where = plugin.location();
+  const ConfigNode* options = section.Find("options");
+  selection.given = options ? *options : ConfigNode::Null(section.location());
+  const PluginEntry& found = registry.Find(kind, selection.name);
+  selection.library = found.library;
+  selection.library_path = found.library_path;
+  selection.fingerprint = found.fingerprint;
+  const OptionsContext ctx{path, std::string(PluginKindName(kind)) + "/" + selection.name,
+                           options ? options->location() : section.location()};
+  selection.parsed = found.info->parse(options, ctx);
+  return selection;
+}
+
+}  // namespace
+
 Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& registry) {
   std::vector<Diagnostic> problems;
   const ConfigNode& root = composed.root;
@@ -489,20 +513,8 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
                                         JoinNames(registry.Names(kind))});
       continue;
     }
-    PluginSelection selection;
-    selection.kind = kind;
-    selection.name = plugin->scalar();
-    selection.where = plugin->location();
-    const ConfigNode* options = section.Find("options");
-    selection.given = options ? *options : ConfigNode::Null(section.location());
     try {
-      const PluginEntry& found = registry.Find(kind, selection.name);
-      selection.library = found.library;
-      selection.library_path = found.library_path;
-      selection.fingerprint = found.fingerprint;
-      const OptionsContext ctx{group + ".options", group + "/" + selection.name,
-                               options ? options->location() : section.location()};
-      selection.parsed = found.info->parse(options, ctx);
+      PluginSelection selection = Select(registry, kind, *plugin, section, group + ".options");
       ConfigNode out = ConfigNode::Map();
       out.Set("plugin", ConfigNode::Scalar(selection.name));
       out.Set("options", selection.parsed.resolved);
@@ -538,20 +550,7 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
           throw ConfigError(SourceLocation{preset->string(), 1, 1},
                             "a preset must be a map with 'plugin' and optional 'options'");
         }
-        const ConfigNode* options = node.Find("options");
-        PluginSelection selection;
-        selection.kind = PluginKind::kSimulator;
-        selection.name = plugin->scalar();
-        selection.where = plugin->location();
-        selection.given = options ? *options : ConfigNode::Null(node.location());
-        const PluginEntry& found = registry.Find(PluginKind::kSimulator, selection.name);
-        selection.library = found.library;
-        selection.library_path = found.library_path;
-        selection.fingerprint = found.fingerprint;
-        const OptionsContext ctx{"options", "simulator/" + selection.name,
-                                 options ? options->location() : node.location()};
-        selection.parsed = found.info->parse(options, ctx);
-        experiment.validation_simulator = std::move(selection);
+        experiment.validation_simulator = Select(registry, PluginKind::kSimulator, *plugin, node, "options");
       } catch (const PluginError& e) {
         problems.push_back(Diagnostic{SourceLocation{preset->string(), 1, 1}, e.what()});
       } catch (const ConfigError& e) {

@@ -273,23 +273,23 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     };
     auto validate = [&]() {
       const auto t0 = Clock::now();
-      std::vector<ValidationCandidate> todo;
+      std::vector<ValidationCandidate> pending;
       for (const ValidationCandidate& c : top) {
-        if (validated.insert(c.index).second) todo.push_back(c);
+        if (validated.insert(c.index).second) pending.push_back(c);
       }
-      if (todo.empty()) return;
+      if (pending.empty()) return;
       std::vector<std::vector<double>> xs;
-      for (const ValidationCandidate& c : todo) xs.push_back(c.x);
+      for (const ValidationCandidate& c : pending) xs.push_back(c.x);
       const EvaluationFunction again = [&](const std::vector<double>& x, std::int64_t i) {
-        const ValidationCandidate& c = todo[static_cast<std::size_t>(i)];
+        const ValidationCandidate& c = pending[static_cast<std::size_t>(i)];
         std::vector<const SegmentSolutions*> warm;
         if (c.solutions) warm.push_back(c.solutions.get());
         return evaluate_in(validation_pipeline, x, warm);
       };
       std::vector<Evaluation> records = evaluator.Evaluate(xs, 0, again, run.penalty);
       for (std::size_t i = 0; i < records.size(); ++i) {
-        records[i].index = todo[i].index;
-        attempt.validations.push_back({todo[i].index, todo[i].value, records[i].value});
+        records[i].index = pending[i].index;
+        attempt.validations.push_back({pending[i].index, pending[i].value, records[i].value});
       }
       record.AppendEvaluations(a, records, "validate");
       validated_evaluations.insert(validated_evaluations.end(), std::make_move_iterator(records.begin()),
