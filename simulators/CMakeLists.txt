@@ -2,3 +2,4 @@
 add_subdirectory(kinematic)
 add_subdirectory(mujoco)
 add_subdirectory(simbody)
+add_subdirectory(quasistatic)

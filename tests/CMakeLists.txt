@@ -50,7 +50,7 @@ function(mops_test_executable name)
   add_executable(${name} ${ARGN})
   mops_sanitizer_defaults(${name})
   target_link_libraries(${name} PRIVATE mops_test_support GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
-  add_dependencies(${name} ${fixture_targets} mops mops-program-worker mops_llm_openai mops_llm_replay mops_solver_aula mops_solver_ipopt mops_environment_draw mops_simulator_kinematic mops_method_mops mops_method_proc3s mops_method_cap mops_method_bbo mops_task_star mops_task_pentagon mops_task_hash mops_environment_push mops_environment_push_wall mops_simulator_mujoco mops_simulator_simbody mops_task_push_circle mops_task_push_line mops_task_push_wall mops_optimizer_cmaes mops_optimizer_hill_climbing
+  add_dependencies(${name} ${fixture_targets} mops mops-program-worker mops_llm_openai mops_llm_replay mops_solver_aula mops_solver_ipopt mops_environment_draw mops_simulator_kinematic mops_method_mops mops_method_proc3s mops_method_cap mops_method_bbo mops_task_star mops_task_pentagon mops_task_hash mops_environment_push mops_environment_push_wall mops_simulator_mujoco mops_simulator_simbody mops_simulator_quasistatic mops_task_push_circle mops_task_push_line mops_task_push_wall mops_optimizer_cmaes mops_optimizer_hill_climbing
                    mops_optimizer_random_search)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
