@@ -20,6 +20,7 @@ packages=(
   libcairo2-dev                           # camera images of drawings and of table scenes
   libmujoco-dev                           # the mujoco simulator (pushing)
   libsimbody-dev                          # the simbody simulator (the arm's dynamics, the pen in contact)
+  libsundials-dev                         # the quasistatic simulator (CVODE: planar quasi-static pushing)
   gnuplot-nox                             # cost plots
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   python3-cmaes python3-yaml valgrind     # benchmarks/ (run with /usr/bin/python3; --callgrind)

@@ -74,7 +74,8 @@ mops_test_executable(mops_unit_tests
   unit/program_search_test.cpp
   unit/hostile_worker_test.cpp
   unit/push_test.cpp
-  unit/simbody_test.cpp)
+  unit/simbody_test.cpp
+  unit/quasistatic_test.cpp)
 
 target_link_libraries(mops_unit_tests PRIVATE mops::draw mops::push)
 

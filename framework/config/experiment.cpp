@@ -380,7 +380,7 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
 void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
   d.Add("simulator", &ValidateSettings::simulator,
         "A preset of configs/simulator in which the best candidates of each attempt are evaluated again "
-        "(the screening simulator is the experiment's 'simulator'); its verdict decides success and the "
+        "(the screening simulator is the experiment's 'simulator', or run.screen.simulator); its verdict decides success and the "
         "feedback, and both costs are recorded. Empty: no validation.");
   d.Add("top_k", &ValidateSettings::top_k, "Distinct best candidates (by the screening cost) validated per attempt.")
       .InRange(1, 1000);
@@ -388,6 +388,13 @@ void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
         "Also validate the best candidates after every this many batches (optimiser generations); 0: only at "
         "the end of each attempt. A candidate is validated once.")
       .InRange(0, 1000000);
+}
+
+void ScreenSettings::Declare(OptionsDeclaration<ScreenSettings>& d) {
+  d.Add("simulator", &ScreenSettings::simulator,
+        "A preset of configs/simulator that replaces the experiment's 'simulator' section: the simulator every "
+        "candidate is scored in, the one the optimiser sees (e.g. quasistatic, with run.validate.simulator mujoco). "
+        "Empty: the experiment's own.");
 }
 
 void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
@@ -413,6 +420,7 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
         "nearest candidate (Euclidean, in the optimiser's parameters) of the previous batch, instead of the "
         "problem's initial guess. Deterministic for any number of workers: a batch only sees batches that are "
         "complete. The solver decides what it uses (aula: warm_start, warm_penalty). false: every solve cold.");
+  d.Add("screen", &RunSettings::screen, "The screening stage: the simulator every candidate is scored in.");
   d.Add("validate", &RunSettings::validate, "The validation stage (off unless validate.simulator names a preset).");
   d.Add("time_limit_s", &RunSettings::time_limit_s,
         "Wall-time limit of the whole run (null: none); the method stops between evaluations and records what it has.")
@@ -526,38 +534,53 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
       problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
     }
   }
-  // The validation stage's simulator: a preset, parsed like a simulator section.
-  const ValidateSettings& validate = experiment.settings.run.validate;
+  // The screening and validation simulators: presets, parsed like a simulator section.
   const ConfigNode* run_node = root.Find("run");
+  auto preset_simulator = [&](const std::string& stage, const std::string& name) -> std::optional<PluginSelection> {
+    const ConfigNode* stage_node = run_node && run_node->IsMap() ? run_node->Find(stage) : nullptr;
+    const ConfigNode* key = stage_node && stage_node->IsMap() ? stage_node->Find("simulator") : nullptr;
+    const SourceLocation where = key ? key->location() : SourceLocation{composed.file.string(), 1, 1};
+    const std::vector<fs::path> roots = ConfigRoots(composed.file);
+    const std::optional<fs::path> preset = FindPreset(roots, "simulator", name);
+    if (!preset) {
+      problems.push_back(Diagnostic{where, "run." + stage + ".simulator: unknown simulator preset '" + name + "'." +
+                                               DidYouMean(name, PresetNames(roots, "simulator")) +
+                                               " presets: " + JoinNames(PresetNames(roots, "simulator"))});
+      return std::nullopt;
+    }
+    try {
+      const ConfigNode node = LoadYamlFile(*preset);
+      const ConfigNode* plugin = node.IsMap() ? node.Find("plugin") : nullptr;
+      if (plugin == nullptr || !plugin->IsScalar() || plugin->scalar().empty()) {
+        throw ConfigError(SourceLocation{preset->string(), 1, 1},
+                          "a preset must be a map with 'plugin' and optional 'options'");
+      }
+      return Select(registry, PluginKind::kSimulator, *plugin, node, "options");
+    } catch (const PluginError& e) {
+      problems.push_back(Diagnostic{SourceLocation{preset->string(), 1, 1}, e.what()});
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+    return std::nullopt;
+  };
+  // run.screen.simulator replaces the experiment's simulator: the one the optimiser sees.
+  const std::string& screen = experiment.settings.run.screen.simulator;
+  if (!screen.empty()) {
+    if (std::optional<PluginSelection> selection = preset_simulator("screen", screen)) {
+      ConfigNode out = ConfigNode::Map();
+      out.Set("plugin", ConfigNode::Scalar(selection->name));
+      out.Set("options", selection->parsed.resolved);
+      resolved.Set("simulator", out);
+      experiment.plugins[PluginKind::kSimulator] = std::move(*selection);
+    }
+  }
+  const ValidateSettings& validate = experiment.settings.run.validate;
   const ConfigNode* validate_node = run_node && run_node->IsMap() ? run_node->Find("validate") : nullptr;
   const ConfigNode* validate_simulator =
       validate_node && validate_node->IsMap() ? validate_node->Find("simulator") : nullptr;
   const SourceLocation validate_where =
       validate_simulator ? validate_simulator->location() : SourceLocation{composed.file.string(), 1, 1};
-  if (!validate.simulator.empty()) {
-    const std::vector<fs::path> roots = ConfigRoots(composed.file);
-    const std::optional<fs::path> preset = FindPreset(roots, "simulator", validate.simulator);
-    if (!preset) {
-      problems.push_back(Diagnostic{validate_where, "run.validate.simulator: unknown simulator preset '" +
-                                                        validate.simulator + "'." +
-                                                        DidYouMean(validate.simulator, PresetNames(roots, "simulator")) +
-                                                        " presets: " + JoinNames(PresetNames(roots, "simulator"))});
-    } else {
-      try {
-        const ConfigNode node = LoadYamlFile(*preset);
-        const ConfigNode* plugin = node.IsMap() ? node.Find("plugin") : nullptr;
-        if (plugin == nullptr || !plugin->IsScalar() || plugin->scalar().empty()) {
-          throw ConfigError(SourceLocation{preset->string(), 1, 1},
-                            "a preset must be a map with 'plugin' and optional 'options'");
-        }
-        experiment.validation_simulator = Select(registry, PluginKind::kSimulator, *plugin, node, "options");
-      } catch (const PluginError& e) {
-        problems.push_back(Diagnostic{SourceLocation{preset->string(), 1, 1}, e.what()});
-      } catch (const ConfigError& e) {
-        problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
-      }
-    }
-  }
+  if (!validate.simulator.empty()) experiment.validation_simulator = preset_simulator("validate", validate.simulator);
   // The sections the method needs.
   if (const PluginSelection* method = experiment.Plugin(PluginKind::kMethod)) {
     std::vector<PluginKind> needs;
@@ -570,8 +593,13 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
       problems.push_back(Diagnostic{validate_where, "run.validate.simulator: method '" + method->name +
                                                         "' simulates nothing, so it has nothing to validate"});
     }
+    if (!screen.empty() && std::find(needs.begin(), needs.end(), PluginKind::kSimulator) == needs.end()) {
+      problems.push_back(Diagnostic{SourceLocation{composed.file.string(), 1, 1},
+                                    "run.screen.simulator: method '" + method->name + "' simulates nothing"});
+    }
     for (PluginKind kind : needs) {
       const std::string group(PluginKindName(kind));
+      if (kind == PluginKind::kSimulator && !screen.empty()) continue;  // run.screen.simulator gives it
       if (root.Find(group) == nullptr) {
         const std::vector<std::string> presets = PresetNames(ConfigRoots(composed.file), group);
         problems.push_back(Diagnostic{SourceLocation{composed.file.string(), 1, 1},

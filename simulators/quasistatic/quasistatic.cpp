@@ -191,7 +191,8 @@ double SegmentRectangleDistance(const V2& a, const V2& b, const V2& h, double* s
 /// normal there.
 template <class Radius>
 double SegmentRectangle(const V2& a, const V2& b, const V2& h, double radius, double in0, double in1,
-                        const Radius& reff, double flat, double* s, V2* q, V2* n, double cutoff = INFINITY) {
+                        const Radius& reff, double flat, double* s, V2* q, V2* n, double cutoff = INFINITY,
+                        double* closest = nullptr, V2* q_closest = nullptr) {
   V2 qq, nn;
   auto gap = [&](double t) {
     return PointRectangle(a + t * (b - a), h, &qq, &nn) - (t >= in0 && t <= in1 ? radius : reff(t));
@@ -225,6 +226,11 @@ double SegmentRectangle(const V2& a, const V2& b, const V2& h, double radius, do
   part(0, std::min(in0, 1.0), false);
   part(std::max(in1, 0.0), 1, false);
   if (best > cutoff) return best;  // the caller has a nearer one
+  if (closest) {
+    *closest = best_s;
+    gap(best_s);
+    if (q_closest) *q_closest = qq;
+  }
   // The stretch within `flat` of the least gap: [left, right] (a sublevel set of a convex function).
   const double length = (b - a).norm();
   const double step = length > 0 ? std::min(1.0, 1e-4 / length) : 1.0;  // 0.1 mm
@@ -277,6 +283,7 @@ struct PusherShape {
 
 enum class Mode { kFree, kStick, kSlide };
 constexpr int kJammed = 2;  // SliderMode::side of a jammed stick
+constexpr double kSlideLimit = 0.05;  // least -n.M e of a sliding contact (see Respond)
 const char* ModeName(Mode m, int side) {
   if (m == Mode::kFree) return "free";
   if (m == Mode::kStick) return side == kJammed ? "jammed" : "stick";
@@ -303,8 +310,8 @@ constexpr double kFar = 0.01;   // m: pairs further apart than this get a cheap 
 constexpr double kFlat = 1e-5;  // m: contacts this close to the least gap count as one line contact
 
 /// Rectangle i (centre, yaw, half extents) against rectangle j: the least gap over each one's edges
-/// against the other; `touch` gets the gap, the point on i and i's outward normal, `other` the
-/// point on j.
+/// against the other; `touch` gets the gap, the point on i (the middle of a line contact) and i's
+/// outward normal, `other` the nearest point on j (whose speed closes the gap).
 void EdgesTouch(const V2& ci, double yi, const V2& hi, const V2& cj, double yj, const V2& hj, Touch* touch, V2* other) {
   auto corner = [](const V2& c, double yaw, const V2& h, int k) -> V2 {
     static constexpr int kx[] = {-1, 1, 1, -1}, ky[] = {-1, -1, 1, 1};
@@ -318,16 +325,19 @@ void EdgesTouch(const V2& ci, double yi, const V2& hi, const V2& cj, double yj, 
     // An edge of j facing i, against i (an edge facing away is never the nearest, unless they overlap deeply).
     if (Rotate(yj, V2(kNormalX[k], kNormalY[k])).dot(ci - cj) > -hi.norm()) {
       const V2 a = corner(cj, yj, hj, k), b = corner(cj, yj, hj, (k + 1) % 4);
+      double sc = 0;
       const double d = SegmentRectangle(Rotate(-yi, a - ci), Rotate(-yi, b - ci), hi, 0.0, 0.0, 1.0, none, kFlat, &s, &q,
-                                        &n, touch->gap);
-      if (d < touch->gap) touch->gap = d, touch->q = ci + Rotate(yi, q), touch->n = Rotate(yi, n), *other = a + s * (b - a);
+                                        &n, touch->gap, &sc);
+      if (d < touch->gap) touch->gap = d, touch->q = ci + Rotate(yi, q), touch->n = Rotate(yi, n), *other = a + sc * (b - a);
     }
     // An edge of i facing j, against j.
     if (Rotate(yi, V2(kNormalX[k], kNormalY[k])).dot(cj - ci) > -hj.norm()) {
       const V2 a = corner(ci, yi, hi, k), b = corner(ci, yi, hi, (k + 1) % 4);
+      double sc = 0;
+      V2 qc;
       const double d = SegmentRectangle(Rotate(-yj, a - cj), Rotate(-yj, b - cj), hj, 0.0, 0.0, 1.0, none, kFlat, &s, &q,
-                                        &n, touch->gap);
-      if (d < touch->gap) touch->gap = d, touch->q = a + s * (b - a), touch->n = -Rotate(yj, n), *other = cj + Rotate(yj, q);
+                                        &n, touch->gap, &sc, &qc);
+      if (d < touch->gap) touch->gap = d, touch->q = a + s * (b - a), touch->n = -Rotate(yj, n), *other = cj + Rotate(yj, qc);
     }
   }
 }
@@ -630,8 +640,10 @@ Touch Run::ShapeTouch(const double* y, int i, int k, double t) const {
   }
   double w = 0;
   V2 q, n;
-  touch.gap = SegmentRectangle(la, lb, s.half, r, in0, in1, reff, kFlat, &w, &q, &n);
-  const double param = s0 + w * (s1 - s0);
+  double w_closest = 0;
+  touch.gap = SegmentRectangle(la, lb, s.half, r, in0, in1, reff, kFlat, &w, &q, &n, INFINITY, &w_closest);
+  // The force acts in the middle of a line contact; the gap closes at the nearest point's speed.
+  const double param = s0 + w_closest * (s1 - s0);
   touch.q = centre + Rotate(yaw, q);
   touch.n = Rotate(yaw, n);
   touch.u = ((1 - param) * va + param * vb).head<2>();
@@ -717,16 +729,20 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
   auto slide = [&](int sd, bool* consistent) {
     Response out;
     const V2 e = -n + sd * mu * t;
-    const double denominator = n.dot(M * e);
-    const double k = std::abs(denominator) > 1e-300 ? n.dot(u) / denominator : 0.0;
+    // -n.M e > 0 for a push on the cone's edge e to move the contact point away from the pusher; as
+    // it nears 0 the sliding solution ceases to exist (the speed it needs grows without bound): below
+    // kSlideLimit the slider jams instead.
+    const double denominator = -n.dot(M * e);
+    const double k = denominator > 0 ? -n.dot(u) / denominator : 0.0;
     out.mode = Mode::kSlide;
     out.side = sd;
     out.twist = k * twist_of(e);
     const V2 material = out.twist.head<2>() + out.twist.z() * Perp(r);
-    out.g_a = sd * t.dot(u - material);  // the slip along the side's direction; reverses -> stick
-    out.g_b = k;                         // the push vanishes -> separation
+    out.g_a = sd * t.dot(u - material);     // the slip along the side's direction; reverses -> stick
+    out.g_b = denominator - kSlideLimit;    // the sliding solution ends -> jammed
+    out.g_c = -n.dot(u);                    // the push vanishes -> separation
     out.pushes = k > 0;
-    if (consistent) *consistent = k > 0 && out.g_a >= 0;
+    if (consistent) *consistent = k > 0 && out.g_a >= 0 && denominator >= kSlideLimit;
     return out;
   };
   if (mode == Mode::kStick) return stick(side == kJammed, nullptr);
@@ -877,12 +893,11 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
         if (current && old.mode == Mode::kStick && !jammed && (hit(i, mode_slot) || hit(i, mode_slot + 1))) {
           forced = Mode::kSlide;
           side = hit(i, mode_slot) ? 1 : -1;
-        } else if (current && ((old.mode == Mode::kStick && hit(i, mode_slot + 2)) ||
-                               (old.mode == Mode::kSlide && hit(i, mode_slot + 1)))) {
+        } else if (current && hit(i, mode_slot + 2)) {
           continue;  // separated from this pusher
         } else if (current && old.mode == Mode::kSlide && hit(i, mode_slot)) {
           forced = Mode::kStick;
-        }
+        }  // else (the sliding solution ended, or no root): decide
         Response r = Respond(y, i, touch, Friction(i, p), forced, side);
         if (forced != Mode::kFree && !r.pushes) r = Respond(y, i, touch, Friction(i, p), Mode::kFree, 0);
         if (!r.pushes) continue;
@@ -932,9 +947,19 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
       events_ << "; ";
     }
   }
+  const std::vector<SliderMode> before = std::move(modes_);
   modes_ = std::move(next);
   order_ = std::move(order);
   Levels(t, y);
+  // A gap root that fired without changing its slider's mode (a pair closing that does not push,
+  // or a pusher the decision ruled out) stays off until the next decision at a step: no chatter.
+  for (int i = 0; i < sliders() && !fired.empty(); ++i) {
+    const SliderMode &x = before[static_cast<std::size_t>(i)], &z = modes_[static_cast<std::size_t>(i)];
+    if (x.mode != z.mode || x.pusher != z.pusher || x.blocked != z.blocked) continue;
+    for (int slot = 0; slot < mode_slot; ++slot) {
+      if (hit(i, slot)) level_[static_cast<std::size_t>(per * i + slot)] = NAN;
+    }
+  }
 }
 
 // The gap roots measure from where each pair is now: a pair already touching (or a little inside)
@@ -1187,7 +1212,15 @@ void Run::Simulate(const Observation& observe, const StopCondition& stop) {
     Record(step, y, observe, &moved);
     // Decide again at every step while anything moves (a jammed slider may free itself, a pusher
     // that stopped pushing without a root lets go); restart only if a mode changed.
-    if (integrate && !order_.empty()) {
+    bool decide = integrate && !order_.empty();
+    if (integrate && !decide && !restart) {  // a contact that began exactly at the step's end
+      std::vector<Eigen::Vector3d> twists;
+      std::vector<double> g;
+      Twists(t1, y, &twists, &g);
+      decide = std::any_of(g.begin(), g.end(), [](double v) { return v <= 0; }) ||
+               std::any_of(level_.begin(), level_.end(), [](double v) { return std::isnan(v); });
+    }
+    if (decide) {
       const std::vector<SliderMode> before = modes_;
       Classify(t1, y, {});
       for (std::size_t i = 0; i < before.size(); ++i) {

@@ -102,6 +102,11 @@ TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
        ":2:29: run.validate.simulator: unknown simulator preset 'mujocco'."},
       {"defaults: {optimizer: cmaes}\nrun: {validate: {simulator: kinematic}}\n", {},
        ":2:29: run.validate.simulator: method 'bbo' simulates nothing, so it has nothing to validate"},
+      // The screening stage's simulator likewise.
+      {"defaults: {optimizer: cmaes}\nrun: {screen: {simulator: quasistatik}}\n", {},
+       ":2:27: run.screen.simulator: unknown simulator preset 'quasistatik'."},
+      {"defaults: {optimizer: cmaes}\nrun: {screen: {simulator: kinematic}}\n", {},
+       ":1:1: run.screen.simulator: method 'bbo' simulates nothing"},
       {"defaults: {optimizer: cmaes}\n", {"seed=x"}, "command-line override 'seed=x': 'seed': expected an integer"},
       // Hostile configs: empty or null plugin selections, infinite numbers, alias bombs.
       {"defaults: {optimizer: cmaes}\n", {"optimizer="}, "command-line override 'optimizer=': 'optimizer' is empty"},

@@ -79,6 +79,11 @@ struct ValidateSettings {
   static void Declare(OptionsDeclaration<ValidateSettings>& d);
 };
 
+struct ScreenSettings {
+  std::string simulator;  ///< a preset of configs/simulator replacing the experiment's; "" = its own
+  static void Declare(OptionsDeclaration<ScreenSettings>& d);
+};
+
 struct RunSettings {
   int workers = 0;             ///< evaluation threads; 0 = one per core
   double penalty = 1e10;       ///< cost given to an evaluation that fails (exception, NaN)
@@ -92,6 +97,7 @@ struct RunSettings {
   std::optional<double> simulate_time_s;  ///< wall-time limit of one simulation (null: none)
   std::optional<double> time_limit_s;     ///< wall-time limit of the whole run (null: none)
   bool warm_start = true;  ///< segment solves start from the nearest candidate of the previous batch
+  ScreenSettings screen;
   ValidateSettings validate;
   static void Declare(OptionsDeclaration<RunSettings>& d);
 };
