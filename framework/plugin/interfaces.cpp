@@ -201,7 +201,12 @@ void Rollout::Append(const Rollout& next) {
   seconds += next.seconds;
   if (status == SimulationStatus::kOk || status == SimulationStatus::kNotSet) {
     status = next.status;
-    message = next.message;
+    // Every piece's message is kept (a simulator's notes on an earlier push matter too), up to 4 kB.
+    constexpr std::size_t kMaxMessage = 4096;
+    if (!next.message.empty() && message.size() < kMaxMessage) {
+      message += (message.empty() ? "" : " | ") + next.message;
+      if (message.size() > kMaxMessage) message = message.substr(0, kMaxMessage) + "...";
+    }
   }
 }
 

@@ -269,6 +269,18 @@ bool RobotModel::HasLink(std::string_view name) const {
   return std::any_of(links_.begin(), links_.end(), [&](const RobotLink& l) { return l.name == name; });
 }
 
+std::vector<int> RobotModel::EndEffectorLinks() const {
+  std::vector<int> links;
+  if (dofs() == 0) return links;
+  links.push_back(DofJoint(dofs() - 1).child);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    for (const RobotJoint& j : joints_) {
+      if (j.parent == links[i] && j.dof < 0 && (j.mimic < 0 || joints_[j.mimic].dof < 0)) links.push_back(j.child);
+    }
+  }
+  return links;
+}
+
 int RobotModel::LinkIndex(std::string_view name) const {
   for (std::size_t i = 0; i < links_.size(); ++i) {
     if (links_[i].name == name) return static_cast<int>(i);

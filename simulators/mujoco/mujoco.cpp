@@ -453,15 +453,7 @@ class Mujoco final : public Simulator {
       for (const std::string& name : o_.contact_links) links.push_back(robot.LinkIndex(name));
       return links;
     }
-    if (robot.dofs() == 0) return links;
-    const int root = robot.DofJoint(robot.dofs() - 1).child;
-    links.push_back(root);
-    for (std::size_t i = 0; i < links.size(); ++i) {  // links joined to the end effector without a dof
-      for (const RobotJoint& j : robot.joints()) {
-        if (j.parent == links[i] && j.dof < 0 && (j.mimic < 0 || robot.joints()[j.mimic].dof < 0)) links.push_back(j.child);
-      }
-    }
-    return links;
+    return robot.EndEffectorLinks();
   }
 
   // Which moving bodies may move. The end effector's shapes sweep a tube over the trajectory (the

@@ -498,13 +498,8 @@ void Run::FindPushers() {
   std::vector<int> links;
   if (!o_.contact_links.empty()) {
     for (const std::string& name : o_.contact_links) links.push_back(robot.LinkIndex(name));
-  } else if (robot.dofs() > 0) {
-    links.push_back(robot.DofJoint(robot.dofs() - 1).child);
-    for (std::size_t i = 0; i < links.size(); ++i) {  // links joined to the end effector without a dof
-      for (const RobotJoint& j : robot.joints()) {
-        if (j.parent == links[i] && j.dof < 0 && (j.mimic < 0 || robot.joints()[j.mimic].dof < 0)) links.push_back(j.child);
-      }
-    }
+  } else {
+    links = robot.EndEffectorLinks();
   }
   for (int link : links) {
     for (const CollisionShape& s : robot.links()[link].collisions) {

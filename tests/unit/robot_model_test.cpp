@@ -57,6 +57,11 @@ TEST(RobotModel, ReadsThePanda) {
   EXPECT_DOUBLE_EQ(m.DofJoint(0).effort, 87);
   EXPECT_DOUBLE_EQ(m.DofJoint(6).effort, 12);
   EXPECT_THROW(m.LinkIndex("panda_hnad"), ConfigError);
+  // The end effector: link 7 and what is fixed to it (the frozen fingers included).
+  std::vector<std::string> names;
+  for (int l : m.EndEffectorLinks()) names.push_back(m.links()[l].name);
+  EXPECT_EQ(names, (std::vector<std::string>{"panda_link7", "panda_link8", "panda_hand", "panda_leftfinger",
+                                             "panda_rightfinger", "panda_tcp"}));
 }
 
 TEST(RobotModel, ZeroConfigurationIsFrankasPublishedPose) {

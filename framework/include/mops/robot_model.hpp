@@ -122,6 +122,10 @@ class RobotModel {
   /// fixed joint.
   void Freeze(std::string_view joint, double value);
 
+  /// The end effector: the child link of the last moving joint and the links fixed to it (through
+  /// fixed, frozen or frozen-mimic joints), in tree order; empty for a robot without joints.
+  std::vector<int> EndEffectorLinks() const;
+
   /// Index of link `name`; throws ConfigError listing the links when there is none.
   int LinkIndex(std::string_view name) const;
   bool HasLink(std::string_view name) const;

@@ -67,7 +67,8 @@ struct Rollout {
   /// Appends `next` (simulated from where this one ended): traces, executed steps and torques are
   /// concatenated, contact intervals shifted by this rollout's steps, and an interval that reaches
   /// this rollout's last step is joined with one that starts at `next`'s first. The final state and
-  /// the status become next's (a non-ok status is kept).
+  /// the status become next's (a non-ok status is kept); messages are joined with " | " (at most
+  /// about 4 kB).
   void Append(const Rollout& next);
 };
 
