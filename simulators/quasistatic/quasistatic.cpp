@@ -421,6 +421,8 @@ class Run {
   std::vector<std::string> notes_;
   std::ostringstream events_;
   int event_count_ = 0;
+  const StopCondition* stop_ = nullptr;
+  bool stopped_ = false;
   mutable long rhs_calls_ = 0, root_calls_ = 0, restarts_ = 0, classify_calls_ = 0;
   // Contact bookkeeping per observed pair, per step.
   std::vector<int> open_;
@@ -984,7 +986,11 @@ void Run::Levels(double t, const double* y) {
 
 int Run::Rhs(double t, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<Run*>(self);
-  ++run->rhs_calls_;
+  // The stop condition, now and then: a stiff stretch cannot hold the call for long.
+  if ((++run->rhs_calls_ & 1023) == 0 && run->stop_ != nullptr && run->stop_->StopRequested()) {
+    run->stopped_ = true;
+    return -1;
+  }
   std::vector<Eigen::Vector3d> twists;
   run->Twists(t, N_VGetArrayPointer(y), &twists, nullptr);
   double* out = N_VGetArrayPointer(ydot);
@@ -1107,6 +1113,7 @@ struct CvodeMemory {
 };
 
 void Run::Simulate(const Observation& observe, const StopCondition& stop) {
+  stop_ = &stop;
   Rollout& out = *rollout_;
   out.executed = trajectory_;
   out.bodies = scene_.bodies();
@@ -1190,6 +1197,9 @@ void Run::Simulate(const Observation& observe, const StopCondition& stop) {
           Classify(t, y, fired);
           restart = true;
           continue;
+        }
+        if (flag < 0 && stopped_) {
+          return fail(SimulationStatus::kStopped, "stopped at t = " + std::to_string(t) + " s");
         }
         if (flag < 0) {
           return fail(flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR ? SimulationStatus::kDiverged
