@@ -53,8 +53,8 @@ struct QuasistaticOptions {
   double pusher_friction = 1.0;
   double gravity = 9.81;
   double stabilization_time = 0.02;
-  double relative_tolerance = 1e-6;
-  double absolute_tolerance = 1e-8;
+  double relative_tolerance = 1e-5;
+  double absolute_tolerance = 1e-7;
   double onset_tolerance = 1e-6;
   double pass_through_depth = 0.005;
   double contact_tolerance = 0.0005;
@@ -389,7 +389,21 @@ class Run {
   }
   double Friction(int i, int pusher) const;
   Response Respond(const double* y, int i, const Touch& touch, double mu, Mode mode, int side) const;
-  Eigen::Vector3d Block(const double* y, int i, int w, const Eigen::Vector3d& twist, double* release) const;
+  Eigen::Vector3d Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release) const;
+  // Blockers: the obstacles, then the robot's shapes (a second shape touching a pushed slider).
+  int blockers() const { return static_cast<int>(obstacles_.size()) + shapes(); }
+  Touch BlockerTouch(double t, const double* y, int i, int b) const {
+    const int o = static_cast<int>(obstacles_.size());
+    return b < o ? ObstacleTouch(y, i, b) : ShapeTouch(y, i, b - o, t);
+  }
+  int BlockerSlot(int b) const {  // its gap root's slot
+    const int o = static_cast<int>(obstacles_.size());
+    return b < o ? shapes() + sliders() + b : b - o;
+  }
+  std::string BlockerName(int b) const {
+    const int o = static_cast<int>(obstacles_.size());
+    return b < o ? scene_.bodies()[obstacles_[b].body].name : scene_.robot().links()[shapes_[b - o].link].name;
+  }
   void Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists, std::vector<double>* g) const;
   void Classify(double t, const double* y, const std::vector<int>& fired);
   void Levels(double t, const double* y);
@@ -760,12 +774,13 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
 // The twist of slider i held off obstacle w: the part moving its contact point into w removed in
 // the limit surface's metric (A). `release` gets the unconstrained approach speed minus the gap's
 // stabilisation; below zero the slider leaves the obstacle.
-Eigen::Vector3d Run::Block(const double* y, int i, int w, const Eigen::Vector3d& twist, double* release) const {
-  const Touch touch = ObstacleTouch(y, i, w);
+Eigen::Vector3d Run::Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release) const {
+  const Touch touch = BlockerTouch(t, y, i, b);
   const Slider& s = sliders_[static_cast<std::size_t>(i)];
   const V2 r = touch.q - Centre(y, i);
   const Eigen::Vector3d jn(touch.n.x(), touch.n.y(), Cross(r, touch.n));  // J^T n
-  const double approach = jn.dot(twist) - touch.gap / o_.stabilization_time;
+  // How fast the slider's contact point runs into the blocker (which moves at u along n).
+  const double approach = jn.dot(twist) - touch.n.dot(touch.u) - touch.gap / o_.stabilization_time;
   if (release) *release = approach;
   if (!std::isfinite(touch.gap) || approach <= 0) return twist;
   const Eigen::Vector3d a_jn(jn.x(), jn.y(), jn.z() / (s.c * s.c));
@@ -791,7 +806,7 @@ void Run::Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists
     const Response r = Respond(y, i, touch, Friction(i, m.pusher), m.mode, m.side);
     Eigen::Vector3d twist = r.twist;
     double release = 1;
-    if (m.blocked >= 0) twist = Block(y, i, m.blocked, twist, &release);
+    if (m.blocked >= 0) twist = Block(t, y, i, m.blocked, twist, &release);
     (*twists)[static_cast<std::size_t>(i)] = twist;
     if (g) {
       double* gi = g->data() + static_cast<std::size_t>(per * i) + shapes() + sliders() + obstacles_.size();
@@ -816,9 +831,9 @@ void Run::Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists
           set(shapes() + j, [&] { return SliderTouch(y, i, j, *twists).gap; });
         }
       }
-    } else if (m.blocked < 0) {  // a moving slider reaching an obstacle
-      for (std::size_t w = 0; w < obstacles_.size(); ++w) {
-        set(shapes() + sliders() + static_cast<int>(w), [&] { return ObstacleTouch(y, i, static_cast<int>(w)).gap; });
+    } else if (m.blocked < 0) {  // a moving slider reaching an obstacle, or another of the robot's shapes
+      for (int b = 0; b < blockers(); ++b) {
+        if (BlockerSlot(b) != m.pusher) set(BlockerSlot(b), [&] { return BlockerTouch(t, y, i, b).gap; });
       }
     }
   }
@@ -904,18 +919,20 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
         twist = r.twist;
         break;
       }
-      if (m.mode != Mode::kFree) {  // an obstacle in the way
+      if (m.mode != Mode::kFree) {  // an obstacle, or a second shape of the robot, in the way
         const bool released = old.blocked >= 0 && hit(i, mode_slot + 3);
         double best = INFINITY;
-        for (std::size_t w = 0; w < obstacles_.size(); ++w) {
-          if (released && static_cast<int>(w) == old.blocked) continue;
-          const double gap = ObstacleTouch(y, i, static_cast<int>(w)).gap;
-          const bool reached = gap <= o_.onset_tolerance || (static_cast<int>(w) == old.blocked && gap <= o_.pass_through_depth);
+        for (int b = 0; b < blockers(); ++b) {
+          if ((released && b == old.blocked) || BlockerSlot(b) == m.pusher) continue;
+          const double gap = BlockerTouch(t, y, i, b).gap;
+          const bool kept = b == old.blocked && old.mode != Mode::kFree;
+          const bool reached = gap <= o_.onset_tolerance || (kept && gap <= o_.pass_through_depth);
+          if (!reached || gap < -o_.pass_through_depth) continue;
           double approach = 0;
-          Block(y, i, static_cast<int>(w), twist, &approach);
-          if (reached && approach > 0 && gap < best) best = gap, m.blocked = static_cast<int>(w);
+          Block(t, y, i, b, twist, &approach);
+          if (approach > 0 && gap < best) best = gap, m.blocked = b;
         }
-        if (m.blocked >= 0) twist = Block(y, i, m.blocked, twist, nullptr);
+        if (m.blocked >= 0) twist = Block(t, y, i, m.blocked, twist, nullptr);
         order.push_back(i);
       }
       next[static_cast<std::size_t>(i)] = m;
@@ -940,7 +957,7 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
           events_ << " by " << scene_.bodies()[sliders_[b.pusher - shapes()].body].name;
         }
       }
-      if (b.blocked >= 0) events_ << " against " << scene_.bodies()[obstacles_[b.blocked].body].name;
+      if (b.blocked >= 0) events_ << " against " << BlockerName(b.blocked);
       events_ << "; ";
     }
   }
@@ -977,8 +994,8 @@ void Run::Levels(double t, const double* y) {
         if (j != i && modes_[static_cast<std::size_t>(j)].mode != Mode::kFree) li[shapes() + j] = level(SliderTouch(y, i, j, twists).gap);
       }
     } else if (m.blocked < 0) {
-      for (std::size_t w = 0; w < obstacles_.size(); ++w) {
-        li[shapes() + sliders() + static_cast<int>(w)] = level(ObstacleTouch(y, i, static_cast<int>(w)).gap);
+      for (int b = 0; b < blockers(); ++b) {
+        if (BlockerSlot(b) != m.pusher) li[BlockerSlot(b)] = level(BlockerTouch(t, y, i, b).gap);
       }
     }
   }
@@ -1064,7 +1081,7 @@ void Run::Record(int step, const double* y, const Observation& observe, Scene* m
   auto pusher_is = [&](int i, const std::string& name) {
     const SliderMode& m = modes_[static_cast<std::size_t>(i)];
     if (m.mode == Mode::kFree) return false;
-    if (m.blocked >= 0 && scene_.bodies()[obstacles_[m.blocked].body].name == name) return true;
+    if (m.blocked >= 0 && BlockerName(m.blocked) == name) return true;
     if (m.pusher < shapes()) return scene_.robot().links()[shapes_[m.pusher].link].name == name;
     return scene_.bodies()[sliders_[m.pusher - shapes()].body].name == name;
   };
@@ -1077,7 +1094,7 @@ void Run::Record(int step, const double* y, const Observation& observe, Scene* m
       if (touching || i < 0 || !pusher_is(i, other)) continue;
       touching = true;
       const SliderMode& m = modes_[static_cast<std::size_t>(i)];
-      if (m.blocked >= 0 && scene_.bodies()[obstacles_[m.blocked].body].name == other) continue;
+      if (m.blocked >= 0 && BlockerName(m.blocked) == other) continue;
       force = NormalForce(i, PusherTouch(y, i, m.pusher, t, twists), twists[static_cast<std::size_t>(i)]);
     }
     if (!touching && !(ia >= 0 && ib >= 0)) {  // a point (frame or link origin) near a body
