@@ -389,37 +389,25 @@ class Run {
   }
   double Friction(int i, int pusher) const;
   Response Respond(const double* y, int i, const Touch& touch, double mu, Mode mode, int side) const;
-  Eigen::Vector3d Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release,
-                        const std::vector<Eigen::Vector3d>& twists) const;
-  // Blockers of a pushed slider: the obstacles, the robot's other shapes, the other moving sliders
-  // (each a frictionless obstacle moving as it does).
-  int blockers() const { return static_cast<int>(obstacles_.size()) + shapes() + sliders(); }
-  Touch BlockerTouch(double t, const double* y, int i, int b, const std::vector<Eigen::Vector3d>& twists) const {
+  Eigen::Vector3d Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release) const;
+  // Blockers: the obstacles, then the robot's shapes (a second shape touching a pushed slider).
+  int blockers() const { return static_cast<int>(obstacles_.size()) + shapes(); }
+  Touch BlockerTouch(double t, const double* y, int i, int b) const {
     const int o = static_cast<int>(obstacles_.size());
-    if (b < o) return ObstacleTouch(y, i, b);
-    if (b < o + shapes()) return ShapeTouch(y, i, b - o, t);
-    return SliderTouch(y, i, b - o - shapes(), twists);
+    return b < o ? ObstacleTouch(y, i, b) : ShapeTouch(y, i, b - o, t);
   }
-  int BlockerSlot(int b) const {  // its gap root's slot (a robot shape's and a slider's: as a pusher's)
+  int BlockerSlot(int b) const {  // its gap root's slot
     const int o = static_cast<int>(obstacles_.size());
     return b < o ? shapes() + sliders() + b : b - o;
   }
-  int BlockerSlider(int b) const {  // the slider a blocker is, or -1
-    const int first = static_cast<int>(obstacles_.size()) + shapes();
-    return b >= first ? b - first : -1;
-  }
   std::string BlockerName(int b) const {
     const int o = static_cast<int>(obstacles_.size());
-    if (b < o) return scene_.bodies()[obstacles_[b].body].name;
-    if (b < o + shapes()) return scene_.robot().links()[shapes_[b - o].link].name;
-    return scene_.bodies()[sliders_[b - o - shapes()].body].name;
+    return b < o ? scene_.bodies()[obstacles_[b].body].name : scene_.robot().links()[shapes_[b - o].link].name;
   }
   void Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists, std::vector<double>* g) const;
   void Classify(double t, const double* y, const std::vector<int>& fired);
   void Levels(double t, const double* y);
   double NormalForce(int i, const Touch& touch, const Eigen::Vector3d& twist) const;
-  Eigen::Vector3d Blocked(double t, const double* y, int i, int pusher, Eigen::Vector3d twist,
-                          const std::vector<Eigen::Vector3d>& twists, const std::vector<char>& known) const;
   int RootsPerSlider() const { return shapes() + sliders() + static_cast<int>(obstacles_.size()) + 4; }
   // --- CVODE callbacks ---
   static int Rhs(double t, N_Vector y, N_Vector ydot, void* self);
@@ -449,7 +437,6 @@ class Run {
   int event_count_ = 0;
   const StopCondition* stop_ = nullptr;
   bool stopped_ = false;
-  bool muted_ = false;  // a gap root was muted at the last decision
   mutable long rhs_calls_ = 0, root_calls_ = 0, restarts_ = 0, classify_calls_ = 0;
   // Contact bookkeeping per observed pair, per step.
   std::vector<int> open_;
@@ -787,9 +774,8 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
 // The twist of slider i held off obstacle w: the part moving its contact point into w removed in
 // the limit surface's metric (A). `release` gets the unconstrained approach speed minus the gap's
 // stabilisation; below zero the slider leaves the obstacle.
-Eigen::Vector3d Run::Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release,
-                           const std::vector<Eigen::Vector3d>& twists) const {
-  const Touch touch = BlockerTouch(t, y, i, b, twists);
+Eigen::Vector3d Run::Block(double t, const double* y, int i, int b, const Eigen::Vector3d& twist, double* release) const {
+  const Touch touch = BlockerTouch(t, y, i, b);
   const Slider& s = sliders_[static_cast<std::size_t>(i)];
   const V2 r = touch.q - Centre(y, i);
   const Eigen::Vector3d jn(touch.n.x(), touch.n.y(), Cross(r, touch.n));  // J^T n
@@ -799,25 +785,6 @@ Eigen::Vector3d Run::Block(double t, const double* y, int i, int b, const Eigen:
   if (!std::isfinite(touch.gap) || approach <= 0) return twist;
   const Eigen::Vector3d a_jn(jn.x(), jn.y(), jn.z() / (s.c * s.c));
   return twist - a_jn * (approach / jn.dot(a_jn));
-}
-
-// The twist of pushed slider i kept off everything else near it: each obstacle, each of the robot's
-// other shapes, each slider already moving (its motion known: `known`), nearest first, as a
-// frictionless moving obstacle. The constraint is soft and needs no events: the slider may close a
-// gap g at most at g / stabilization_time, so it slows within a few millimetres and never enters.
-Eigen::Vector3d Run::Blocked(double t, const double* y, int i, int pusher, Eigen::Vector3d twist,
-                             const std::vector<Eigen::Vector3d>& twists, const std::vector<char>& known) const {
-  std::vector<std::pair<double, int>> near;
-  for (int b = 0; b < blockers(); ++b) {
-    const int j = BlockerSlider(b);
-    if (BlockerSlot(b) == pusher || j == i) continue;
-    if (j >= 0 && (!known[static_cast<std::size_t>(j)] || modes_[static_cast<std::size_t>(j)].mode == Mode::kFree)) continue;
-    const double gap = BlockerTouch(t, y, i, b, twists).gap;
-    if (gap < kFar && gap > -o_.pass_through_depth) near.push_back({gap, b});
-  }
-  std::sort(near.begin(), near.end());
-  for (const auto& [gap, b] : near) twist = Block(t, y, i, b, twist, nullptr, twists);
-  return twist;
 }
 
 double Run::NormalForce(int i, const Touch& touch, const Eigen::Vector3d& twist) const {
@@ -833,19 +800,20 @@ void Run::Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists
   twists->assign(static_cast<std::size_t>(sliders()), Eigen::Vector3d::Zero());
   const int per = RootsPerSlider();
   if (g) g->assign(static_cast<std::size_t>(per * sliders()), 1.0);
-  std::vector<char> done(static_cast<std::size_t>(sliders()), 0);
   for (int i : order_) {
     const SliderMode& m = modes_[static_cast<std::size_t>(i)];
     const Touch touch = PusherTouch(y, i, m.pusher, t, *twists);
     const Response r = Respond(y, i, touch, Friction(i, m.pusher), m.mode, m.side);
-    Eigen::Vector3d twist = Blocked(t, y, i, m.pusher, r.twist, *twists, done);
-    done[static_cast<std::size_t>(i)] = 1;
+    Eigen::Vector3d twist = r.twist;
+    double release = 1;
+    if (m.blocked >= 0) twist = Block(t, y, i, m.blocked, twist, &release);
     (*twists)[static_cast<std::size_t>(i)] = twist;
     if (g) {
       double* gi = g->data() + static_cast<std::size_t>(per * i) + shapes() + sliders() + obstacles_.size();
       gi[0] = r.g_a;
       gi[1] = r.g_b;
       gi[2] = r.g_c;
+      gi[3] = m.blocked >= 0 ? release : 1.0;
     }
   }
   if (!g) return;
@@ -863,6 +831,10 @@ void Run::Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists
           set(shapes() + j, [&] { return SliderTouch(y, i, j, *twists).gap; });
         }
       }
+    } else if (m.blocked < 0) {  // a moving slider reaching an obstacle, or another of the robot's shapes
+      for (int b = 0; b < blockers(); ++b) {
+        if (BlockerSlot(b) != m.pusher) set(BlockerSlot(b), [&] { return BlockerTouch(t, y, i, b).gap; });
+      }
     }
   }
 }
@@ -871,7 +843,6 @@ void Run::Twists(double t, const double* y, std::vector<Eigen::Vector3d>* twists
 // and the root functions that fired (`fired`: per root, nonzero when it did).
 void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
   ++classify_calls_;
-  muted_ = false;
   const int per = RootsPerSlider();
   auto hit = [&](int i, int slot) {
     return !fired.empty() && fired[static_cast<std::size_t>(per * i + slot)] != 0;
@@ -948,8 +919,20 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
         twist = r.twist;
         break;
       }
-      if (m.mode != Mode::kFree) {
-        twist = Blocked(t, y, i, m.pusher, twist, twists, decided);
+      if (m.mode != Mode::kFree) {  // an obstacle, or a second shape of the robot, in the way
+        const bool released = old.blocked >= 0 && hit(i, mode_slot + 3);
+        double best = INFINITY;
+        for (int b = 0; b < blockers(); ++b) {
+          if ((released && b == old.blocked) || BlockerSlot(b) == m.pusher) continue;
+          const double gap = BlockerTouch(t, y, i, b).gap;
+          const bool kept = b == old.blocked && old.mode != Mode::kFree;
+          const bool reached = gap <= o_.onset_tolerance || (kept && gap <= o_.pass_through_depth);
+          if (!reached || gap < -o_.pass_through_depth) continue;
+          double approach = 0;
+          Block(t, y, i, b, twist, &approach);
+          if (approach > 0 && gap < best) best = gap, m.blocked = b;
+        }
+        if (m.blocked >= 0) twist = Block(t, y, i, m.blocked, twist, nullptr);
         order.push_back(i);
       }
       next[static_cast<std::size_t>(i)] = m;
@@ -988,7 +971,7 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
     const SliderMode &x = before[static_cast<std::size_t>(i)], &z = modes_[static_cast<std::size_t>(i)];
     if (x.mode != z.mode || x.pusher != z.pusher || x.blocked != z.blocked) continue;
     for (int slot = 0; slot < mode_slot; ++slot) {
-      if (hit(i, slot)) level_[static_cast<std::size_t>(per * i + slot)] = NAN, muted_ = true;
+      if (hit(i, slot)) level_[static_cast<std::size_t>(per * i + slot)] = NAN;
     }
   }
 }
@@ -1009,6 +992,10 @@ void Run::Levels(double t, const double* y) {
       for (int k = 0; k < shapes(); ++k) li[k] = level(ShapeTouch(y, i, k, t).gap);
       for (int j = 0; j < sliders(); ++j) {
         if (j != i && modes_[static_cast<std::size_t>(j)].mode != Mode::kFree) li[shapes() + j] = level(SliderTouch(y, i, j, twists).gap);
+      }
+    } else if (m.blocked < 0) {
+      for (int b = 0; b < blockers(); ++b) {
+        if (BlockerSlot(b) != m.pusher) li[BlockerSlot(b)] = level(BlockerTouch(t, y, i, b).gap);
       }
     }
   }
@@ -1253,7 +1240,7 @@ void Run::Simulate(const Observation& observe, const StopCondition& stop) {
       std::vector<double> g;
       Twists(t1, y, &twists, &g);
       decide = std::any_of(g.begin(), g.end(), [](double v) { return v <= 0; }) ||
-               muted_;
+               std::any_of(level_.begin(), level_.end(), [](double v) { return std::isnan(v); });
     }
     if (decide) {
       const std::vector<SliderMode> before = modes_;
