@@ -60,6 +60,7 @@ struct QuasistaticOptions {
   double contact_tolerance = 0.0005;
   double drop_tolerance = 0.05;
   int max_events = 20000;
+  int max_steps = 5000;
   bool report_events = false;
   std::vector<std::string> contact_links;
 
@@ -97,6 +98,10 @@ struct QuasistaticOptions {
         .AtLeast(0);
     d.Add("max_events", &QuasistaticOptions::max_events,
           "Most contact events in one simulation; more (chattering) fails it.")
+        .InRange(1, 100000000);
+    d.Add("max_steps", &QuasistaticOptions::max_steps,
+          "Most integrator steps in one simulation; more (a contact too stiff for this model) fail it, so one "
+          "candidate cannot take seconds.")
         .InRange(1, 100000000);
     d.Add("report_events", &QuasistaticOptions::report_events,
           "List every event (time, body, new mode) in the rollout's message.");
@@ -437,6 +442,7 @@ class Run {
   int event_count_ = 0;
   const StopCondition* stop_ = nullptr;
   bool stopped_ = false;
+  long steps_taken_ = 0;
   mutable long rhs_calls_ = 0, root_calls_ = 0, restarts_ = 0, classify_calls_ = 0;
   // Contact bookkeeping per observed pair, per step.
   std::vector<int> open_;
@@ -1197,6 +1203,9 @@ void Run::Simulate(const Observation& observe, const StopCondition& stop) {
       double t = step * trajectory_.dt;
       while (t1 - t > 1e-12 * std::max(1.0, t1)) {
         if (restart) {
+          long taken = 0;
+          CVodeGetNumSteps(cv.cvode, &taken);
+          steps_taken_ += taken;  // the steps since the last restart (ReInit zeroes the count)
           ++restarts_;
           if (CVodeReInit(cv.cvode, t, cv.y) != CV_SUCCESS) {
             return fail(SimulationStatus::kFailed, "CVODE refused a restart at t = " + std::to_string(t) + " s");
@@ -1205,6 +1214,13 @@ void Run::Simulate(const Observation& observe, const StopCondition& stop) {
         }
         CVodeSetStopTime(cv.cvode, t1);
         const int flag = CVode(cv.cvode, t1, cv.y, &t, CV_NORMAL);
+        long taken = 0;
+        CVodeGetNumSteps(cv.cvode, &taken);
+        if (steps_taken_ + taken > o_.max_steps) {
+          return fail(SimulationStatus::kFailed, "more than " + std::to_string(o_.max_steps) +
+                                                     " integrator steps by t = " + std::to_string(t) +
+                                                     " s (a contact too stiff for the quasi-static model)");
+        }
         if (flag == CV_ROOT_RETURN) {
           if (++event_count_ > o_.max_events) {
             return fail(SimulationStatus::kFailed, "more than " + std::to_string(o_.max_events) +
