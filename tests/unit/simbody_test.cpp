@@ -43,6 +43,33 @@ TEST(Simbody, GravityCompensationHoldsTheHomePose) {
   EXPECT_GT(std::abs(r.joint_torques[1]), 1.0) << "joint 2 holds the arm up";
 }
 
+// A link let go: a point mass 1 m out on a horizontal pin whose torque limit is ~0 (the servo and
+// the gravity compensation are clamped away) falls freely at first: its drop is g t^2 / 2 (the
+// pendulum's correction is O(theta^2), 1e-4 here).
+TEST(Simbody, AFreeFallingLinkDropsAsGravitySays) {
+  constexpr const char* kPendulum = R"(<robot name="pendulum">
+    <link name="base"/>
+    <link name="arm"><inertial><origin xyz="0 1 0" rpy="0 0 0"/><mass value="1"/>
+      <inertia ixx="1e-9" iyy="1e-9" izz="1e-9" ixy="0" ixz="0" iyz="0"/></inertial></link>
+    <joint name="pin" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 1" rpy="0 0 0"/>
+      <axis xyz="1 0 0"/><limit lower="-3" upper="3" velocity="10" effort="1e-9"/></joint>
+  </robot>)";
+  auto robot = std::make_shared<RobotModel>(RobotModel::FromUrdf(kPendulum, "pendulum"));
+  Scene scene(robot, Pose{}, Eigen::VectorXd::Zero(1));
+  scene.AddFrame(SceneFrame{"mass", "arm", PoseFromXyzRpy({0, 1, 0}, {0, 0, 0})});
+  Observation observe;
+  observe.frames = {"mass"};
+  const Rollout r = Make<Simulator>("simbody", "{accuracy: 1.0e-8, max_step: 1.0e-3}")
+                        ->Simulate(scene, Hold(Eigen::VectorXd::Zero(1), 5, 0.01), observe);
+  ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+  ASSERT_EQ(r.traces.size(), 1u);
+  for (int k = 0; k < 5; ++k) {
+    const double t = 0.01 * (k + 1);
+    const double drop = 1.0 - r.traces[0].poses[static_cast<std::size_t>(k)].p.z();
+    EXPECT_NEAR(drop, 9.81 * t * t / 2, 2e-3 * 9.81 * t * t / 2) << "t = " << t;
+  }
+}
+
 // A plan that swings joint 1 by 2 rad in 50 ms needs far more than Franka's 87 N m: the servo is
 // clamped, the arm lags, and the status says which joint hit its limit.
 TEST(Simbody, ATrajectoryBeyondTheTorqueLimitsShowsInTheStatus) {
