@@ -7,26 +7,29 @@
 // for a point contact on the friction cone (Lynch, Maekawa & Tanie; Hogan & Rodriguez):
 // shared/reference/panda-dynamics.md section 6.
 //
-// Pushers. Every collision shape of the end effector (as mujoco: the links fixed to the last moving
-// joint's child, or `contact_links`) is a sphere-swept segment; against a slider it acts in the
-// plane through its part inside the slider's height slab (a capsule dipping over the slider's top
-// edge acts with the radius its cross-section has there). A moving slider pushes the one it meets as
-// a pusher would (one way: the pushed one does not slow it down). Each slider has at most one pusher
-// at a time: the first that touches it keeps it until it separates; another shape or block that
-// touches it meanwhile is ignored (it may pass into the slider), and a pusher found deeper than
-// `pass_through_depth` inside a slider (e.g. it started there) passes through it.
+// Pushers. Every collision shape of the end effector (RobotModel::EndEffectorLinks, or
+// `contact_links`) is a sphere-swept segment; against a slider it acts in the plane through its part
+// inside the slider's height slab (a capsule dipping over the slider's top edge acts with the radius
+// its cross-section has there). A moving slider pushes the one it meets as a pusher would (one way:
+// the pushed one does not slow it down). Each slider has at most one pusher at a time: the first
+// that touches it keeps it until it separates. A pusher found deeper than `pass_through_depth`
+// inside a slider when the modes are decided (it came down on its top, or started there) passes
+// through it.
 //
-// Static boxes standing on the plane (the wall) are fixed obstacles: a slider that reaches one
-// cannot move into it; the part of its twist that would is removed (the least-dissipation
-// correction in the limit surface's metric), so it slides along the obstacle without friction and a
-// pusher that jams it there passes into it.
+// Blockers. Besides its pusher, a pushed slider may have one blocker: a static box standing on the
+// plane (the wall) or another of the robot's shapes, a frictionless (moving) obstacle. The part of
+// its twist that would move it in is removed (the least-dissipation correction in the limit
+// surface's metric), so it slides along it, and a pusher that jams it there passes into it. Another
+// block touching a pushed block is ignored (it may pass into it).
 //
 // Events (CVODE root functions, all crossing downwards): contact onset (the gap to each possible
-// pusher and obstacle), stick -> slide (the contact force leaves the friction cone on either side),
-// slide -> stick (the slip reverses), separation (the normal force, or the sliding push, vanishes),
-// release from an obstacle. The pusher's path is piecewise linear between `substeps` samples per
-// trajectory step: every sample is a stop time and the integrator restarts there (the input jumps).
-// Between events the modes are frozen, so the right-hand side is smooth where CVODE steps.
+// pusher and blocker, measured from where the pair was at the last decision), stick -> slide (the
+// contact force leaves the friction cone on either side), slide -> stick (the slip reverses),
+// slide -> jammed (the sliding solution nears its singularity), separation (the normal force, or the
+// sliding push, vanishes), release from the blocker. The pusher's path is C1 (cubic Hermite between
+// `substeps` samples per step), so the integrator restarts only at events and when a decision at a
+// step's end changes a mode. Between events the modes are frozen: the right-hand side is smooth
+// where CVODE steps (up to the kinks of the contact geometry).
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
