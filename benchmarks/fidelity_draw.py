@@ -109,6 +109,28 @@ def spearman(a, b):
     return cov / (va * vb) if va and vb else float("nan")
 
 
+def scatter(directory, name, series, xlabel, ylabel, title):
+    """Writes <name>.dat (one block of x y lines per series) and, with gnuplot, a log-log <name>.png."""
+    data = os.path.join(directory, f"{name}.dat")
+    with open(data, "w") as f:
+        for label, points in series.items():
+            f.write(f"# {label}: {xlabel}, {ylabel}\n")
+            for x, y in points:
+                f.write(f"{x:.10g} {y:.10g}\n")
+            f.write("\n\n")
+    if not shutil.which("gnuplot"):
+        return
+    png = os.path.join(directory, f"{name}.png")
+    script = os.path.join(directory, f"{name}.gp")
+    with open(script, "w") as f:
+        f.write(f"set terminal pngcairo size 640,480\nset output '{png}'\n"
+                f"set logscale xy\nset xlabel '{xlabel}'\nset ylabel '{ylabel}'\nset key top left\nset title '{title}'\n"
+                "plot " + ", ".join(f"'{data}' index {i} title '{label}' with points pt 7 ps 0.5"
+                                    for i, label in enumerate(series)) + ", x title 'equal' with lines dt 2\n")
+    subprocess.run(["gnuplot", script], check=False)
+    print(f"figure: {png}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=5, help="candidates per task (the first is the initial guess)")
@@ -137,25 +159,8 @@ def main():
                       f"torque margin {1 - s['peak_torque_ratio']:.2f}, tracking error {s['max_tracking_error'] * 1e3:.2f} mrad, "
                       f"peak pen force {s['peak_contact_force']:.3g} N, CPU {k['cpu']:.2f} s vs {s['cpu']:.2f} s", flush=True)
             print(f"{task}: Spearman rank correlation of the costs {spearman(kin, sb):.2f} over {a.n} candidates")
-    data = os.path.join(a.out, "fidelity_draw.dat")
-    with open(data, "w") as f:
-        for task in TASKS:
-            f.write(f"# {task}\n")
-            for t, c, k, s in rows:
-                if t == task:
-                    f.write(f"{k['cost']:.10g} {s['cost']:.10g}\n")
-            f.write("\n\n")
-    if shutil.which("gnuplot"):
-        script = os.path.join(a.out, "fidelity_draw.gp")
-        with open(script, "w") as f:
-            f.write(f"set terminal pngcairo size 640,480\nset output '{os.path.join(a.out, 'fidelity_draw.png')}'\n"
-                    "set logscale xy\nset xlabel 'kinematic cost'\nset ylabel 'simbody cost'\nset key top left\n"
-                    "set title 'the same candidates in both simulators'\n"
-                    f"plot " + ", ".join(f"'{data}' index {i} title '{t}' with points pt 7" for i, t in enumerate(TASKS)) +
-                    ", x title 'equal' with lines dt 2\n")
-        subprocess.run(["gnuplot", script], check=False)
-        print(f"figure: {os.path.join(a.out, 'fidelity_draw.png')}")
-
+    scatter(a.out, "fidelity_draw", {task: [(k["cost"], s["cost"]) for t, c, k, s in rows if t == task] for task in TASKS},
+            "kinematic cost", "simbody cost", "the same candidates in both simulators")
 
 if __name__ == "__main__":
     main()

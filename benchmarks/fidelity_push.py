@@ -19,7 +19,6 @@ import math
 import os
 import random
 import re
-import shutil
 import statistics
 import subprocess
 import sys
@@ -28,7 +27,7 @@ import tempfile
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fidelity_draw import spearman  # noqa: E402
+from fidelity_draw import scatter, spearman  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ENVIRONMENT = {"circle": "push", "line": "push", "wall": "push_wall"}
@@ -115,24 +114,8 @@ def main():
                   f"{math.degrees(statistics.median(x[3] for x in r)):.1f} deg; simulation per candidate: median "
                   f"{statistics.median(qs) * 1e3:.1f} ms quasistatic, {statistics.median(ms) * 1e3:.1f} ms mujoco; "
                   f"total {tq:.2f} s vs {tm:.2f} s (mujoco / quasistatic = {tm / tq:.1f}x)", flush=True)
-    data = os.path.join(a.out, "fidelity_push.dat")
-    with open(data, "w") as f:
-        for task in tasks:
-            f.write(f"# {task}: quasistatic cost, mujoco cost\n")
-            for q, m, _, _ in rows[task]:
-                f.write(f"{q['cost']:.10g} {m['cost']:.10g}\n")
-            f.write("\n\n")
-    if shutil.which("gnuplot"):
-        script = os.path.join(a.out, "fidelity_push.gp")
-        with open(script, "w") as f:
-            f.write(f"set terminal pngcairo size 640,480\nset output '{os.path.join(a.out, 'fidelity_push.png')}'\n"
-                    "set logscale xy\nset xlabel 'quasistatic cost'\nset ylabel 'mujoco cost'\nset key top left\n"
-                    "set title 'the same push candidates in both simulators'\n"
-                    "plot " + ", ".join(f"'{data}' index {i} title 'push_{t}' with points pt 7 ps 0.5" for i, t in enumerate(tasks)) +
-                    ", x title 'equal' with lines dt 2\n")
-        subprocess.run(["gnuplot", script], check=False)
-        print(f"figure: {os.path.join(a.out, 'fidelity_push.png')}")
-
+    scatter(a.out, "fidelity_push", {f"push_{t}": [(q["cost"], m["cost"]) for q, m, _, _ in rows[t]] for t in tasks},
+            "quasistatic cost", "mujoco cost", "the same push candidates in both simulators")
 
 if __name__ == "__main__":
     main()

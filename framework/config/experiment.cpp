@@ -380,8 +380,8 @@ ComposedConfig ComposeExperiment(const fs::path& file, const std::vector<Overrid
 void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
   d.Add("simulator", &ValidateSettings::simulator,
         "A preset of configs/simulator in which the best candidates of each attempt are evaluated again "
-        "(the screening simulator is the experiment's 'simulator', or run.screen.simulator); its verdict decides success and the "
-        "feedback, and both costs are recorded. Empty: no validation.");
+        "(the screening simulator is the experiment's 'simulator', or run.screen.simulator); its verdict decides "
+        "success and the feedback, and both costs are recorded. Empty: no validation.");
   d.Add("top_k", &ValidateSettings::top_k, "Distinct best candidates (by the screening cost) validated per attempt.")
       .InRange(1, 1000);
   d.Add("every", &ValidateSettings::every,

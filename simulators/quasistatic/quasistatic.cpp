@@ -991,8 +991,7 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
 void Run::Levels(double t, const double* y) {
   const int per = RootsPerSlider();
   level_.assign(static_cast<std::size_t>(per * sliders()), NAN);
-  std::vector<Eigen::Vector3d> twists;
-  Twists(t, y, &twists, nullptr);
+  const std::vector<Eigen::Vector3d> twists(static_cast<std::size_t>(sliders()), Eigen::Vector3d::Zero());  // gaps need no motion
   auto level = [&](double gap) { return gap < -o_.pass_through_depth ? NAN : std::max(0.0, o_.onset_tolerance - gap); };
   for (int i = 0; i < sliders(); ++i) {
     const SliderMode& m = modes_[static_cast<std::size_t>(i)];
