@@ -27,6 +27,7 @@ add_library(mops_framework SHARED
   engine/rng.cpp
   engine/runner.cpp
   engine/test_functions.cpp
+  record/html.cpp
   record/run_record.cpp
 )
 add_library(mops::framework ALIAS mops_framework)

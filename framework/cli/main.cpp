@@ -240,6 +240,7 @@ int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std
   const Experiment e = ValidateExperiment(ComposeExperiment(experiment_file, overrides), registry);
   const RunOutcome outcome = RunExperiment(e, registry, RunRequest{out, command_line});
   std::cout << outcome.directory.string() << std::endl;
+  if (fs::exists(outcome.directory / "run.html")) std::cout << (outcome.directory / "run.html").string() << std::endl;
   if (outcome.status != "completed") {
     std::cerr << "error: the run failed: " << outcome.message << " (its record: " << outcome.directory.string() << ")\n";
     return 1;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "mops/error.hpp"
+#include "mops/html.hpp"
 #include "mops/log.hpp"
 #include "mops/run_record.hpp"
 
@@ -249,6 +250,100 @@ bool CostFigure(const fs::path& dir, const std::string& stem, const std::string&
   return Gnuplot(dir, stem, plot.str());
 }
 
+// One run of the sweep as the HTML page lists it.
+struct RunRow {
+  std::string label, dir, status, message;
+  bool has_result = false, success = false, has_page = false;
+  double best_cost = NAN, performance = NAN, evaluations = NAN, wall = NAN;
+  std::string image;  // data: URI of its picture ("" when none)
+};
+
+std::string Cell(double v) {
+  return std::isfinite(v) ? "<td data-v=\"" + Fmt(v) + "\">" + Fmt(v) + "</td>" : std::string("<td data-v=\"\">–</td>");
+}
+
+const char* kSortScript = R"js(
+// Click a column's header to sort by it (numbers as numbers, blanks last); click again to reverse.
+document.querySelectorAll('table.sortable').forEach(function (table) {
+  var heads = table.tHead.rows[0].cells;
+  Array.prototype.forEach.call(heads, function (th, column) {
+    th.addEventListener('click', function () {
+      var dir = th.dataset.dir === 'asc' ? 'desc' : 'asc';
+      Array.prototype.forEach.call(heads, function (h) { delete h.dataset.dir; });
+      th.dataset.dir = dir;
+      var body = table.tBodies[0];
+      var rows = Array.prototype.slice.call(body.rows);
+      function key(row) {
+        var cell = row.cells[column];
+        var text = cell.dataset.v !== undefined ? cell.dataset.v : cell.textContent;
+        var n = parseFloat(text);
+        return text === '' ? [2, 0, ''] : isNaN(n) ? [1, 0, text] : [0, n, ''];
+      }
+      rows.sort(function (a, b) {
+        var x = key(a), y = key(b);
+        if (x[0] !== y[0]) return x[0] - y[0];
+        var c = x[0] === 0 ? x[1] - y[1] : x[2].localeCompare(y[2]);
+        return dir === 'asc' ? c : -c;
+      });
+      rows.forEach(function (r) { body.appendChild(r); });
+    });
+  });
+});
+)js";
+
+// report.html: the sweep's tables (sortable), its figures, a card per run linking to its
+// run.html, and the missing and failed runs with why. One file; images inlined.
+void WriteReportPage(const fs::path& dir, const json& manifest, const std::string& groups_table,
+                     const std::vector<std::string>& figures, const std::vector<RunRow>& runs,
+                     const std::vector<std::string>& missing, const std::string& max_error_note) {
+  using html::Escape;
+  const std::string name = manifest.value("name", dir.filename().string());
+  std::ostringstream b;
+  b << "<h1>Sweep " << Escape(name) << "</h1><dl class=\"facts\"><dt>sweep file</dt><dd><code>"
+    << Escape(manifest.value("sweep", "")) << "</code></dd><dt>base experiment</dt><dd><code>"
+    << Escape(manifest.value("base", "")) << "</code></dd><dt>runs</dt><dd>" << runs.size() << " planned, "
+    << std::count_if(runs.begin(), runs.end(), [](const RunRow& r) { return r.has_result; }) << " with a result, "
+    << missing.size() << " missing or failed</dd></dl>";
+  b << "<h2>Summary</h2>" << groups_table;
+  if (!max_error_note.empty()) b << "<p class=\"note\">" << Escape(max_error_note) << "</p>";
+  b << "<h2>Figures</h2>";
+  int shown = 0;
+  for (const std::string& f : figures) {
+    const std::string uri = html::DataUri(dir / (f + ".png"));
+    if (uri.empty()) continue;
+    b << "<figure><img class=\"picture\" alt=\"" << Escape(f) << "\" src=\"" << uri
+      << "\"><figcaption class=\"note\">" << Escape(f) << ".png (SVG, data and gnuplot script beside it)</figcaption></figure>";
+    ++shown;
+  }
+  if (shown == 0) b << "<p class=\"note\">No figures (gnuplot missing or nothing to draw).</p>";
+  b << "<h2>Runs</h2><table class=\"sortable\" id=\"runs\"><thead><tr><th>run</th><th>label</th><th>status</th>"
+       "<th>success</th><th>best cost</th><th>normalised performance</th><th>evaluations</th><th>wall s</th></tr></thead><tbody>";
+  for (const RunRow& r : runs) {
+    b << "<tr><td>" << (r.has_page ? "<a href=\"" + Escape(r.dir) + "/run.html\">" + Escape(r.dir) + "</a>" : Escape(r.dir))
+      << "</td><td>" << Escape(r.label) << "</td><td>" << Escape(r.status) << "</td><td>"
+      << (r.has_result ? (r.success ? "yes" : "no") : "–") << "</td>" << Cell(r.best_cost) << Cell(r.performance)
+      << Cell(r.evaluations) << Cell(r.wall) << "</tr>";
+  }
+  b << "</tbody></table><div class=\"cards\">";
+  for (const RunRow& r : runs) {
+    if (!r.has_result) continue;
+    b << "<div class=\"card run-card\"><div><b>" << Escape(r.label) << "</b></div><div>"
+      << "<span class=\"badge " << (r.status == "completed" ? "ok" : "bad") << "\">" << Escape(r.status) << "</span>"
+      << (r.success ? "<span class=\"badge ok\">success</span>" : "<span class=\"badge bad\">target missed</span>")
+      << "</div><div>best cost " << Escape(Fmt(r.best_cost)) << " · " << Escape(Fmt(r.evaluations)) << " evaluations</div>";
+    if (!r.image.empty()) b << "<img alt=\"" << Escape(r.label) << "\" src=\"" << r.image << "\">";
+    if (r.has_page) b << "<div><a href=\"" << Escape(r.dir) << "/run.html\">" << Escape(r.dir) << "/run.html</a></div>";
+    b << "</div>";
+  }
+  b << "</div>";
+  if (!missing.empty()) {
+    b << "<h2>Missing or failed runs (" << missing.size() << ")</h2><ul id=\"missing\">";
+    for (const std::string& m : missing) b << "<li>" << Escape(m) << "</li>";
+    b << "</ul>";
+  }
+  WriteFileAtomic(dir / "report.html", html::Page("sweep " + name, b.str(), kSortScript));
+}
+
 std::string FileStem(const std::string& s) {
   std::string out;
   for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -267,8 +362,13 @@ int RunReport(const std::string& sweep_dir) {
   std::map<std::string, Group> groups;
   std::vector<std::string> missing;
   std::vector<std::string> tasks, series;  // in first-seen order
+  std::vector<RunRow> rows;
+  std::vector<std::string> failed;  // runs with a result whose status is not "completed"
   for (const auto& run : manifest["runs"]) {
     const std::string label = run["label"].get<std::string>();
+    RunRow& row = rows.emplace_back();
+    row.label = label;
+    row.dir = run["dir"].get<std::string>();
     std::vector<std::string> parts;
     for (const std::string& p : SplitLabel(label)) {
       if (p.rfind("seed=", 0) != 0) parts.push_back(p);
@@ -280,15 +380,45 @@ int RunReport(const std::string& sweep_dir) {
       std::string status = "missing";
       if (fs::exists(run_dir / "run.json")) {
         try {
-          status = json::parse(ReadFile(run_dir / "run.json")).value("status", "unknown");
+          const json j = json::parse(ReadFile(run_dir / "run.json"));
+          status = j.value("status", "unknown");
+          if (j.contains("message") && j["message"].is_string()) status += " — " + j["message"].get<std::string>();
         } catch (const std::exception&) {
           status = "unreadable run.json";
         }
       }
+      row.status = status;
       missing.push_back(run["dir"].get<std::string>() + " (" + label + "): " + status);
       continue;
     }
     const json r = json::parse(ReadFile(result));
+    row.has_result = true;
+    row.status = "unknown";
+    try {
+      const json j = json::parse(ReadFile(run_dir / "run.json"));
+      row.status = j.value("status", "unknown");
+      if (row.status != "completed") {
+        failed.push_back(row.dir + " (" + label + "): " + row.status +
+                          (j.contains("message") && j["message"].is_string() ? " — " + j["message"].get<std::string>() : ""));
+      }
+    } catch (const std::exception&) {
+    }
+    row.success = r.value("success", false);
+    auto number = [&r](const char* key) { return r.contains(key) && r[key].is_number() ? r[key].get<double>() : NAN; };
+    row.best_cost = number("best_cost");
+    row.performance = number("normalised_performance");
+    row.evaluations = number("evaluations");
+    row.wall = number("wall_s");
+    if (r.contains("image") && r["image"].is_string()) row.image = html::DataUri(run_dir / r["image"].get<std::string>(), 1u << 20);
+    row.has_page = fs::exists(run_dir / "run.html");
+    if (!row.has_page) {  // a sweep from before run pages, or a run page that was removed
+      try {
+        WriteRunPage(run_dir);
+        row.has_page = true;
+      } catch (const std::exception& e) {
+        LogWarning(e.what());
+      }
+    }
     Group& g = groups[key];
     if (g.runs == 0) {
       g.task = r.contains("task") && r["task"].is_string() ? r["task"].get<std::string>() : std::string();
@@ -319,6 +449,10 @@ int RunReport(const std::string& sweep_dir) {
         "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
   csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
          "evaluations_mean,wall_mean\n";
+  std::ostringstream table;  // the same table for report.html, sortable
+  table << "<table class=\"sortable\" id=\"summary\"><thead><tr><th>runs of</th><th>n</th><th>success</th>"
+           "<th>best cost (mean)</th><th>± 1.96 std</th><th>normalised performance (mean)</th><th>± 1.96 std</th>"
+           "<th>evaluations</th><th>wall s</th></tr></thead><tbody>";
   std::set<double> all_max_errors;
   for (const auto& [key, g] : groups) {
     const Stats c = MeanStd(g.costs), e = MeanStd(g.evaluations), w = MeanStd(g.walls);
@@ -335,13 +469,25 @@ int RunReport(const std::string& sweep_dir) {
         << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
         << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
         << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "\n";
+    table << "<tr><td>" << html::Escape(key) << "</td>" << Cell(g.runs) << "<td data-v=\""
+          << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td>"
+          << Cell(c.mean) << Cell(1.96 * c.std) << Cell(has_performance ? p.mean : NAN)
+          << Cell(has_performance ? 1.96 * p.std : NAN) << Cell(e.mean) << Cell(w.mean) << "</tr>";
   }
+  table << "</tbody></table>";
+  std::string max_error_note;
   if (!all_max_errors.empty()) {
     md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max "
           "error "
           "(defined by each task plugin, MaxError()):";
-    for (double m : all_max_errors) md << " " << Fmt(m);
+    max_error_note = "Normalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max error "
+                     "(defined by each task plugin, MaxError()):";
+    for (double m : all_max_errors) {
+      md << " " << Fmt(m);
+      max_error_note += " " + Fmt(m);
+    }
     md << ".\n";
+    max_error_note += ".";
   }
 
   // Figures: skipped (with a warning) where gnuplot is missing, never a reason to lose the table.
@@ -373,8 +519,16 @@ int RunReport(const std::string& sweep_dir) {
     md << "\nMissing or failed runs (" << missing.size() << "):\n";
     for (const std::string& m : missing) md << "- " << m << "\n";
   }
+  if (!failed.empty()) {
+    md << "\nRuns that did not complete (their result counts above; " << failed.size() << "):\n";
+    for (const std::string& m : failed) md << "- " << m << "\n";
+  }
+  std::vector<std::string> not_completed = missing;
+  not_completed.insert(not_completed.end(), failed.begin(), failed.end());
+  WriteReportPage(dir, manifest, table.str(), figures, rows, not_completed, max_error_note);
   WriteFileAtomic(dir / "report.md", md.str());
   WriteFileAtomic(dir / "report.csv", csv.str());
+  md << "\n" << (dir / "report.html").string() << "\n";
   std::cout << md.str();
   return missing.empty() ? 0 : 1;
 }

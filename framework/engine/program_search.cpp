@@ -190,18 +190,20 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       attempt.status = status;
       attempt.error = error;
       LogWarning("attempt " + std::to_string(a) + ": " + error);
-      attempts.push_back(attempt);
       if (!settings.feedback) {
         conversation = first_prompt;
       } else if (a < settings.attempts) {
         conversation.push_back(prompts.ErrorFeedback(a, error));
+        attempt.feedback = conversation.back().content;
       }
+      attempts.push_back(attempt);
     };
     const std::optional<std::string> code = ExtractCode(reply.text);
     if (!code) {
       fail("no_code", "the reply has no ```python block; reply with the complete program in one");
       continue;
     }
+    attempt.program = *code;
     ProgramSpec spec;
     spec.code = *code;
     spec.state = environment->ProgramStateOf(scene);
@@ -395,8 +397,11 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     if (!settings.feedback) {
       conversation = first_prompt;
     } else if (a < settings.attempts) {
-      const fs::path picture = record.directory() / ("camera_attempt_" + std::to_string(a) + ".png");
+      const std::string name = "camera_attempt_" + std::to_string(a) + ".png";
+      const fs::path picture = record.directory() / name;
       conversation.push_back(prompts.Feedback(BuildFeedback(stored, target, *environment, picture)));
+      attempts.back().feedback = conversation.back().content;
+      if (fs::exists(picture)) attempts.back().picture = name;
     }
   }
 
@@ -430,6 +435,11 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     o["best_cost"] = std::isfinite(at.best_cost) ? json(at.best_cost) : json(nullptr);
     if (!at.error.empty()) o["error"] = at.error;
     o["stop_reasons"] = at.stop_reasons;
+    o["failure_kinds"] = json::object();
+    for (const auto& [message, count] : at.failure_kinds) o["failure_kinds"][message] = count;
+    o["program"] = at.program.empty() ? json(nullptr) : json(at.program);
+    o["feedback"] = at.feedback.empty() ? json(nullptr) : json(at.feedback);
+    o["image"] = at.picture.empty() ? json(nullptr) : json(at.picture);
     o["wall_s"] = at.wall_s;
     o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
     if (validator) {

@@ -4,6 +4,8 @@
 
 #include "mops/error.hpp"
 #include "mops/evaluation.hpp"
+#include "mops/html.hpp"
+#include "mops/log.hpp"
 #include "mops/method.hpp"
 #include "mops/run_record.hpp"
 
@@ -35,6 +37,15 @@ struct SignalScope {
   void (*previous_term)(int) = SIG_DFL;
 };
 
+// The run page, written last; a page that cannot be written never fails or hides the run.
+void WritePage(const std::filesystem::path& dir) {
+  try {
+    WriteRunPage(dir);
+  } catch (const std::exception& e) {
+    LogWarning(std::string("no run.html: ") + e.what());
+  }
+}
+
 }  // namespace
 
 RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& registry, const RunRequest& request) {
@@ -58,6 +69,7 @@ RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& reg
       message = "stopped by a signal; the record holds what was evaluated";
     }
     record.Finish(status, message, record.result_json());
+    WritePage(dir);
     RunOutcome outcome;
     outcome.directory = dir;
     outcome.success = result.success;
@@ -67,6 +79,7 @@ RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& reg
     return outcome;
   } catch (const std::exception& e) {
     record.Finish("failed", e.what(), record.result_json());
+    WritePage(dir);
     throw;
   }
 }

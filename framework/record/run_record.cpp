@@ -250,6 +250,43 @@ std::string CsvField(std::string_view s) {
   return out + "\"";
 }
 
+bool ReadCsvRecord(std::istream& in, std::vector<std::string>* fields, std::size_t max_bytes) {
+  fields->assign(1, std::string());
+  bool quoted = false, any = false;
+  std::size_t bytes = 0;
+  for (int ch; (ch = in.get()) != std::char_traits<char>::eof();) {
+    any = true;
+    const char c = static_cast<char>(ch);
+    if (++bytes > max_bytes) {  // cut: skip to the end of the physical line
+      while ((ch = in.get()) != std::char_traits<char>::eof() && ch != '\n') {
+      }
+      return true;
+    }
+    if (quoted) {
+      if (c == '"') {
+        if (in.peek() == '"') {
+          in.get();
+          fields->back() += '"';
+        } else {
+          quoted = false;
+        }
+      } else {
+        fields->back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields->emplace_back();
+    } else if (c == '\n') {
+      if (!fields->back().empty() && fields->back().back() == '\r') fields->back().pop_back();
+      return true;
+    } else {
+      fields->back() += c;
+    }
+  }
+  return any;
+}
+
 void RunRecord::AppendEvaluations(int attempt, const std::vector<Evaluation>& batch, std::string_view stage) {
   std::string rows;
   for (const Evaluation& r : batch) {

@@ -93,6 +93,9 @@ struct AttemptSummary {
   std::vector<ValidationRecord> validations;  ///< the validation stage's candidates, in order
   double screened_best_cost = NAN;            ///< with validation: the best's screening cost
   double validate_s = 0;                      ///< wall time of the validation stage
+  std::string program;   ///< the code extracted from the reply ("" when it had none)
+  std::string feedback;  ///< the message sent to the LLM after this attempt ("" when none)
+  std::string picture;   ///< the picture of its best outcome in the run directory ("" when none)
 };
 
 /// The feedback message's facts about an attempt that missed its target: its best parameters,

@@ -8,6 +8,7 @@
 #include <optional>
 #include <utility>
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -62,6 +63,10 @@ std::string JsonNumberText(double v);
 std::string ShortNumberText(double v);
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 std::string CsvField(std::string_view s);
+
+/// Reads one CSV record (RFC 4180: quoted fields may hold commas, quotes and line breaks) into
+/// `fields`; false at the end of the input. A record longer than `max_bytes` is cut there.
+bool ReadCsvRecord(std::istream& in, std::vector<std::string>* fields, std::size_t max_bytes = 1u << 24);
 
 /// What every method leaves in result.json (one schema; `extra_json` adds method-specific keys).
 struct RunResult {
