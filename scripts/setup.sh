@@ -28,13 +28,16 @@ packages=(
 
 # --slurm: also what the Slurm backend's test needs (a single-node cluster it starts itself).
 # Not by default: on a workstation these packages register slurmctld/slurmd services.
+# --browser: also Debian's Chromium and the websocket client the browser test drives it with
+# (tests/browser/pages_test.py, scripts/page.py).
 # --sanitize: also clang with its sanitizer and libFuzzer runtimes (the ASan/UBSan build and the
 # fuzzers of .ci/run: build-asan/, scripts/fuzz.sh).
 for arg in "$@"; do
   case "$arg" in
     --slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
     --sanitize) packages+=(clang-14 libclang-rt-14-dev) ;;
-    *) echo "setup: unknown option $arg (known: --slurm, --sanitize)" >&2; exit 2 ;;
+    --browser) packages+=(chromium python3-websocket) ;;
+    *) echo "setup: unknown option $arg (known: --slurm, --sanitize, --browser)" >&2; exit 2 ;;
   esac
 done
 

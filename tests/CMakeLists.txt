@@ -62,6 +62,7 @@ mops_test_executable(mops_unit_tests
   unit/rng_test.cpp
   unit/evaluation_test.cpp
   unit/run_record_test.cpp
+  unit/html_test.cpp
   unit/loader_test.cpp
   unit/program_test.cpp
   unit/llm_test.cpp
@@ -99,3 +100,11 @@ add_test(NAME SlurmSweep.ArrayAfteranyReportAndResubmit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:mops>)
 set_tests_properties(SlurmSweep.ArrayAfteranyReportAndResubmit PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      LABELS slurm RESOURCE_LOCK slurm)
+
+# run.html and report.html in Debian's headless Chromium over the DevTools protocol (needs
+# chromium and python3-websocket: scripts/setup.sh --browser; skipped otherwise unless
+# MOPS_REQUIRE_BROWSER=1). Its screenshots stay in tests/browser/ of the build tree.
+add_test(NAME Browser.RunAndReportPages
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/pages_test.py --mops $<TARGET_FILE:mops>
+                 --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set_tests_properties(Browser.RunAndReportPages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)

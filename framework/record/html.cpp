@@ -228,12 +228,12 @@ std::string LineDiff(std::string_view before, std::string_view after, int* added
       line("same", ' ', a[i]);
       ++i;
       ++j;
-    } else if (j < m && (i == n || at(i, j + 1) >= at(i + 1, j))) {
-      line("add", '+', b[j++]);
-      if (added) ++*added;
-    } else {
+    } else if (i < n && (j == m || at(i + 1, j) >= at(i, j + 1))) {
       line("del", '-', a[i++]);
       if (removed) ++*removed;
+    } else {
+      line("add", '+', b[j++]);
+      if (added) ++*added;
     }
   }
   return out;

@@ -159,7 +159,8 @@ TEST_F(Cli, RunPrintsTheRunDirectoryAndRecordsTheRun) {
   const fs::path out = dir_.path() / "out";
   auto r = RunCli({"run", file.string(), "seed=4", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, out.string() + "\n");
+  EXPECT_EQ(r.out, out.string() + "\n" + (out / "run.html").string() + "\n");
+  EXPECT_TRUE(Has(ReadFile(out / "run.html"), "<h1>tiny"));
   const auto run = nlohmann::json::parse(ReadFile(out / "run.json"));
   EXPECT_EQ(run["status"], "completed");
   EXPECT_EQ(run["seed"], 4);
