@@ -440,6 +440,8 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
     o["program"] = at.program.empty() ? json(nullptr) : json(at.program);
     o["feedback"] = at.feedback.empty() ? json(nullptr) : json(at.feedback);
     o["image"] = at.picture.empty() ? json(nullptr) : json(at.picture);
+    o["best_params"] = json::parse(at.best_params.empty() ? "null" : at.best_params, nullptr, false);
+    if (o["best_params"].is_discarded()) o["best_params"] = nullptr;
     o["wall_s"] = at.wall_s;
     o["seconds_in"] = {{"program", at.program_s}, {"solver", at.solve_s}, {"simulator", at.simulate_s}, {"cost", at.cost_s}};
     if (validator) {

@@ -715,6 +715,9 @@ fs::path WriteRunPage(const fs::path& run_dir) {
       previous_program = program;
       previous_number = n;
     }
+    if (a.contains("best_params") && !a["best_params"].is_null())
+      b << "<details><summary>Best parameters of this attempt</summary>"
+        << Pre(a["best_params"].dump(-1, ' ', false, json::error_handler_t::replace)) << "</details>";
     if (a.contains("feedback") && a["feedback"].is_string())
       b << "<details><summary>Feedback sent to the LLM after this attempt</summary>" << Pre(a["feedback"].get<std::string>())
         << "</details>";
