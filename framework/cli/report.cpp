@@ -44,38 +44,11 @@ std::string Join(const std::vector<std::string>& parts) {
   return s;
 }
 
-// One CSV record split into fields ("a,\"b,c\",d" -> a | b,c | d).
-std::vector<std::string> CsvFields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
 // Best cost so far after each evaluation of a run (every attempt, in order), from evaluations.csv.
 std::vector<double> BestSoFar(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  if (!std::getline(in, line)) return {};
-  const std::vector<std::string> header = CsvFields(line);
+  std::ifstream in(csv, std::ios::binary);
+  std::vector<std::string> header, f;
+  if (!ReadCsvRecord(in, &header)) return {};
   std::size_t column = header.size(), stage = header.size();
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i] == "cost" || header[i] == "value") column = i;
@@ -84,8 +57,7 @@ std::vector<double> BestSoFar(const fs::path& csv) {
   if (column == header.size()) return {};
   std::vector<double> best;
   double b = INFINITY;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = CsvFields(line);
+  while (ReadCsvRecord(in, &f)) {
     if (f.size() <= column) continue;
     if (stage < f.size() && f[stage] == "validate") continue;  // re-evaluations, not the optimiser's
     const double v = std::strtod(f[column].c_str(), nullptr);
