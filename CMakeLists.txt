@@ -69,6 +69,7 @@ add_subdirectory(solvers)
 add_subdirectory(simulators)
 add_subdirectory(environments)
 add_subdirectory(plugins)
+add_subdirectory(python)
 
 if(MOPS_BUILD_TESTS)
   enable_testing()

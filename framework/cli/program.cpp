@@ -144,7 +144,15 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
     spec.skills = environment->SkillNames();
     if (!r.task.empty()) {
       const PluginEntry& entry = registry->Find(PluginKind::kTask, r.task);
-      if (entry.info->environment != r.environment) {
+      if (entry.info->environment == kAnyEnvironment) {
+        const ConfigNode* given = pointer(task_options);
+        const ConfigNode* named = given != nullptr && given->IsMap() ? given->Find("environment") : nullptr;
+        if (named == nullptr || !named->IsScalar() || named->scalar() != r.environment) {
+          std::cerr << "error: task '" << r.task << "' serves any environment: give --task-options "
+                    << "'{environment: " << r.environment << ", ...}'\n";
+          return 2;
+        }
+      } else if (entry.info->environment != r.environment) {
         std::cerr << "error: task '" << r.task << "' belongs to environment '" << entry.info->environment << "'\n";
         return 2;
       }

@@ -205,13 +205,20 @@ std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
     }
     return false;
   };
+  // The nearest folder up from the file that holds presets, itself or its configs/ (a file in
+  // examples/ of the source tree finds configs/).
   while (!dir.empty()) {
-    bool has_group = false;
-    for (const std::string& g : ConfigGroups()) has_group |= holds_presets(dir / g);
-    if (has_group) {
-      add(dir);
-      break;
+    bool found = false;
+    for (const fs::path& candidate : {dir, dir / "configs"}) {
+      bool has_group = false;
+      for (const std::string& g : ConfigGroups()) has_group |= holds_presets(candidate / g);
+      if (has_group) {
+        add(candidate);
+        found = true;
+        break;
+      }
     }
+    if (found) break;
     if (dir == dir.parent_path()) break;
     dir = dir.parent_path();
   }
@@ -224,10 +231,11 @@ std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
       rest.remove_prefix(colon + 1);
     }
   }
-  const fs::path exe = boost::dll::program_location(ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "mops" / "configs";
-    if (fs::is_directory(installed)) add(installed);
+  // The installed presets: beside the program (<prefix>/bin/mops) and beside the framework library
+  // (<prefix>/lib/libmops_framework.so, for a program that is not mops, e.g. Python).
+  for (const fs::path anchor : {boost::dll::program_location(ec).parent_path(), boost::dll::this_line_location(ec).parent_path()}) {
+    const fs::path installed = anchor.parent_path() / "share" / "mops" / "configs";
+    if (!anchor.empty() && fs::is_directory(installed, ec)) add(installed);
   }
   return roots;
 }
@@ -614,7 +622,18 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
   const PluginSelection* env = experiment.Plugin(PluginKind::kEnvironment);
   if (task != nullptr && env != nullptr) {
     const PluginEntry& task_entry = registry.Find(PluginKind::kTask, task->name);
-    if (task_entry.info->environment != env->name) {
+    if (task_entry.info->environment == kAnyEnvironment) {
+      // A task for any environment (e.g. one written in Python) names the one it is for in its
+      // options, so the mismatch is caught here, not at its first cost.
+      const ConfigNode* named = task->options().Find("environment");
+      if (named == nullptr || !named->IsScalar() || named->scalar() != env->name) {
+        problems.push_back(Diagnostic{named != nullptr && !named->location().file.empty() ? named->location() : task->where,
+                                      "task '" + task->name + "' is for " +
+                                          (named != nullptr && named->IsScalar() ? "environment '" + named->scalar() + "'"
+                                                                                 : std::string("no environment")) +
+                                          " (its option 'environment'), but the experiment uses '" + env->name + "'"});
+      }
+    } else if (task_entry.info->environment != env->name) {
       problems.push_back(Diagnostic{task->where, "task '" + task->name + "' belongs to environment '" +
                                                      task_entry.info->environment + "', but the experiment uses '" +
                                                      env->name + "'"});

@@ -64,7 +64,8 @@ RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& reg
                           evaluator, stop};
     const MethodResult result = method->Run(context);
     std::string status = result.status, message = result.message;
-    if (status == "completed" && stop.Cancelled()) {
+    const bool interrupted = stop.Cancelled();
+    if (status == "completed" && interrupted) {
       status = "failed";
       message = "stopped by a signal; the record holds what was evaluated";
     }
@@ -76,6 +77,7 @@ RunOutcome RunExperiment(const Experiment& experiment, const PluginRegistry& reg
     outcome.best_cost = result.best_cost;
     outcome.status = status;
     outcome.message = message;
+    outcome.interrupted = interrupted;
     return outcome;
   } catch (const std::exception& e) {
     record.Finish("failed", e.what(), record.result_json());

@@ -29,8 +29,18 @@ std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
   }
   std::error_code ec;
   const fs::path exe = boost::dll::program_location(ec);
+  // Beside the program (<prefix>/bin/mops -> <prefix>/lib/mops/plugins), where that exists: it
+  // does not for a program that is not mops (Python importing the mops module).
   if (!ec) {
-    dirs.push_back(fs::weakly_canonical(exe.parent_path().parent_path() / "lib" / "mops" / "plugins"));
+    const fs::path beside = fs::weakly_canonical(exe.parent_path().parent_path() / "lib" / "mops" / "plugins", ec);
+    if (!ec && fs::is_directory(beside, ec)) dirs.push_back(beside);
+  }
+  // Beside the framework library itself (<prefix>/lib/libmops_framework.so -> <prefix>/lib/mops/
+  // plugins): what a process that is not `mops` finds, e.g. Python importing the mops module.
+  const fs::path library = boost::dll::this_line_location(ec);
+  if (!ec) {
+    const fs::path beside = fs::weakly_canonical(library.parent_path() / "mops" / "plugins", ec);
+    if (!ec && std::find(dirs.begin(), dirs.end(), beside) == dirs.end()) dirs.push_back(beside);
   }
   return dirs;
 }

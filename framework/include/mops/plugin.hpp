@@ -56,12 +56,16 @@ struct ParsedOptions {
   ConfigNode resolved;
 };
 
+/// The environment of a task plugin that serves any environment: its options must name the one
+/// it is for (`environment: draw`), which the host checks against the experiment's.
+inline constexpr const char* kAnyEnvironment = "*";
+
 /// Everything the host knows about one plugin. Lives in the plugin's static storage.
 struct PluginInfo {
   PluginKind kind = PluginKind::kTask;
   std::string name;
   std::string description;
-  std::string environment;  ///< tasks only: the environment plugin this task belongs to
+  std::string environment;  ///< tasks only: the environment plugin this task belongs to (or kAnyEnvironment)
   const OptionsSchema* schema = nullptr;
   /// Parses `options` strictly (once): the typed struct and the complete map (defaults filled in).
   /// Throws ConfigError.

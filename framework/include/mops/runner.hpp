@@ -21,6 +21,7 @@ struct RunOutcome {
   double best_cost = 0;
   std::string status = "completed";  ///< or "failed" (run.json's status)
   std::string message;
+  bool interrupted = false;  ///< stopped by SIGINT/SIGTERM (the record holds what was evaluated)
 };
 
 /// Runs `experiment`'s method plugin and leaves its record in a new run directory. Throws Error (or
