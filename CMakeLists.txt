@@ -69,7 +69,10 @@ add_subdirectory(solvers)
 add_subdirectory(simulators)
 add_subdirectory(environments)
 add_subdirectory(plugins)
-add_subdirectory(python)
+# The Python module and the python task (not in a sanitizer build: Debian's Python is not instrumented).
+if(NOT MOPS_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(MOPS_BUILD_TESTS)
   enable_testing()

@@ -37,7 +37,7 @@ target_include_directories(mops_framework PUBLIC
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 # std::filesystem in Boost.DLL's API (no Boost.Filesystem); part of the plugin ABI, hence PUBLIC.
 target_compile_definitions(mops_framework PUBLIC BOOST_DLL_USE_STD_FS
-  PRIVATE MOPS_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  PRIVATE MOPS_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets" MOPS_SOURCE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 target_link_libraries(mops_framework
   PUBLIC Boost::headers Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)

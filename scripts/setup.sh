@@ -24,6 +24,7 @@ packages=(
   gnuplot-nox                             # cost plots
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   python3-cmaes python3-yaml valgrind     # benchmarks/ (run with /usr/bin/python3; --callgrind)
+  python3-pytest                          # tests/python (the mops Python module)
 )
 
 # --slurm: also what the Slurm backend's test needs (a single-node cluster it starts itself).

@@ -33,6 +33,11 @@ add_library(fixture_no_alias MODULE fixtures/plugins/no_alias.cpp)
 set_target_properties(fixture_no_alias PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/no_alias")
 list(APPEND fixture_targets fixture_no_alias)
 
+# examples/triangle (the out-of-tree task) built here too: the Python task's equivalence test.
+mops_add_plugin(fixture_triangle SOURCES "${PROJECT_SOURCE_DIR}/examples/triangle/triangle.cpp" LIBRARIES mops::draw
+                OUTPUT_DIRECTORY "${MOPS_FIXTURE_DIR}/triangle" NO_INSTALL)
+list(APPEND fixture_targets fixture_triangle)
+
 set(test_definitions
   MOPS_FIXTURE_DIR="${MOPS_FIXTURE_DIR}"
   MOPS_BUILD_PLUGIN_DIR="${MOPS_PLUGIN_OUTPUT_DIR}"
@@ -108,3 +113,11 @@ add_test(NAME Browser.RunAndReportPages
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/pages_test.py --mops $<TARGET_FILE:mops>
                  --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
 set_tests_properties(Browser.RunAndReportPages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+
+# The Python module and the python task plugin (tests/python, Debian's python3-pytest). Not in a
+# sanitizer build: Debian's Python is not instrumented.
+if(NOT MOPS_SANITIZE)
+  add_test(NAME Python.Pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 600 LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOPS_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOPS_TRIANGLE_PLUGIN_DIR=${MOPS_FIXTURE_DIR}/triangle")
+endif()

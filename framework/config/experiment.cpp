@@ -237,6 +237,9 @@ std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
     const fs::path installed = anchor.parent_path() / "share" / "mops" / "configs";
     if (!anchor.empty() && fs::is_directory(installed, ec)) add(installed);
   }
+  // A build tree (nothing installed beside it) has the source tree's presets, as it has its assets.
+  const fs::path source(MOPS_SOURCE_CONFIGS_DIR);
+  if (roots.empty() && fs::is_directory(source, ec)) add(source);
   return roots;
 }
 

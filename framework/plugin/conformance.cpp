@@ -119,6 +119,11 @@ std::vector<ConformanceCheck> CheckConformance(const PluginRegistry& registry, P
   if (kind == PluginKind::kTask) {
     run("task_environment", "the task names its environment and that environment plugin is loaded", [&] {
       Require(!e.info->environment.empty(), "the task names no environment (MOPS_TASK_PLUGIN's first argument)");
+      if (e.info->environment == kAnyEnvironment) {  // it serves any: its options name one
+        Require(e.info->schema->Find("environment") != nullptr,
+                "a task for any environment ('*') needs an option 'environment' naming the one it is for");
+        return;
+      }
       Require(registry.Has(PluginKind::kEnvironment, e.info->environment),
               "its environment '" + e.info->environment + "' is not a loaded environment plugin");
     });

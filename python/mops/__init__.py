@@ -258,10 +258,13 @@ def report(directory):
 
 def program_run(program, environment, task=None, params=None, simulator=None, solver=None, parameters=None,
                 options=None):
-    """Runs one LLM program the way `mops program run` does and returns its JSON as a dict: the
-    initial guess, the plan, and with a task the cost and its terms. `program` is a .py file or a
-    reply's text; `params` the flat vector or the program's own structure; `options` a dict of
-    {"environment"|"task"|"solver"|"simulator": {...}}."""
+    """Runs one LLM program the way `mops program run` does (plans it, and with a task executes
+    and scores the plan) and returns a dict: `cost`, `terms`, `error`, `outcome` (the environment's,
+    e.g. strokes), `solve_s`, `simulate_s`, ... as `--json` writes them, plus `output` (what the
+    command printed: parameters, plan) and `exit_code`. `program` is a .py file or a reply's text;
+    `params` the flat vector or the program's own structure; `options` a dict of
+    {"environment"|"task"|"solver"|"simulator": {...}}. Without a task, only `output` and
+    `exit_code`."""
     with tempfile.TemporaryDirectory(prefix="mops-program-") as tmp:
         if not os.path.exists(str(program)):
             path = os.path.join(tmp, "program.py")
@@ -279,9 +282,12 @@ def program_run(program, environment, task=None, params=None, simulator=None, so
         for kind, value in (options or {}).items():
             args += ["--%s-options" % kind, json.dumps(value)]
         r = _call(args, check=False)
-        if not os.path.exists(out):
+        if r.returncode == 2 or (task is not None and not os.path.exists(out)):
             raise Error("mops program run failed (exit %d): %s" % (r.returncode, r.stderr.strip()[-4000:]))
-        with open(out) as f:
-            result = json.load(f)
+        result = {}
+        if os.path.exists(out):
+            with open(out) as f:
+                result = json.load(f)
+        result["output"] = r.stdout + r.stderr
         result["exit_code"] = r.returncode
         return result

@@ -77,11 +77,11 @@ def call(fn, text):
         raise TypeError("the cost terms must be a dict of name -> number, not %s" % type(terms).__name__)
     return float(total), [(str(k), float(v)) for k, v in terms.items()], str(note)
 
-def describe(e, path):
+def describe(e, tb, path):
     head = "%s: %s" % (type(e).__name__, e)
     if isinstance(e, SyntaxError) and e.filename == path:
         return "%s:%s: %s" % (path, e.lineno, head)
-    frames = traceback.extract_tb(e.__traceback__)
+    frames = traceback.extract_tb(tb if tb is not None else e.__traceback__)
     mine = [f for f in frames if f.filename == path]
     where = mine[-1] if mine else None
     if where is None:
@@ -109,7 +109,7 @@ py::dict& Helpers() {
 
 std::string Describe(py::error_already_set& e, const std::string& file) {
   try {
-    return Helpers()["describe"](e.value(), file).cast<std::string>();
+    return Helpers()["describe"](e.value(), e.trace(), file).cast<std::string>();
   } catch (const std::exception&) {
     return e.what();
   }
