@@ -39,5 +39,20 @@ costs = [a["best_cost"] for a in r["per_attempt"]]
 assert r["best_cost"] == min(costs) and r["best_attempt"] == 1 + costs.index(min(costs)), (r["best_cost"], costs)
 assert costs[0] == 123456789, costs  # the pentagram has the wrong number of lines
 PY
+# The installed Python module: it finds the plugins, presets and program worker of the prefix alone,
+# and runs the task written in Python.
+site="$(echo "$tmp"/prefix/lib/python3*/dist-packages)"
+(cd "$tmp" && PYTHONPATH="$site" /usr/bin/python3 - "$root" "$tmp" <<'PY'
+import sys
+import mops
+root, tmp = sys.argv[1], sys.argv[2]
+assert mops.__file__.startswith(tmp + "/prefix/"), mops.__file__
+libraries = [p["library"] for p in mops.plugins()]
+assert libraries and all(l.startswith(tmp + "/prefix/") for l in libraries), libraries
+assert str(mops.executable()) == tmp + "/prefix/bin/mops", mops.executable()
+r = mops.run(root + "/examples/python/experiment.yaml", out=tmp + "/python-run", progress=False)
+assert r.status == "completed" and r.success, r
+PY
+)
 [ "$(stat -c %Y "$host")" = "$before" ]  # the host was not rebuilt
-echo "check_sdk: the out-of-tree triangle task and best_of_n method build against the installed mops and run; the broken copy is refused"
+echo "check_sdk: the out-of-tree triangle task and best_of_n method build against the installed mops and run; the broken copy is refused; the installed Python module runs a Python task"
