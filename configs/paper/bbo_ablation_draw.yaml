@@ -29,3 +29,9 @@ groups:
     - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
     - {task.plugin: pentagon, llm.options.transcript: ../../assets/transcripts/draw_pentagon_mops.yaml}
     - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
+# What the report's tables and figures call each compared setting.
+legends:
+  "optimizer=cmaes": "CMA-ES"
+  "optimizer=hill_climbing": "Hill climbing (probabilistic, 1/5th rule)"
+  "optimizer=random_search": "Random sampling"
+  "optimizer=hill_climbing_reference": "Hill climbing (the authors' pattern search)"

@@ -23,3 +23,9 @@ groups:
     - {task.plugin: push_line, environment: push, llm.options.transcript: ../../assets/transcripts/push_line_mops.yaml}
     - {task.plugin: push_circle, environment: push, llm.options.transcript: ../../assets/transcripts/push_circle_mops.yaml}
     - {task.plugin: push_wall, environment: push_wall, llm.options.transcript: ../../assets/transcripts/push_wall_mops.yaml}
+# What the report's tables and figures call each compared setting.
+legends:
+  "optimizer=cmaes_push": "CMA-ES"
+  "optimizer=hill_climbing": "Hill climbing (probabilistic, 1/5th rule)"
+  "optimizer=random_search": "Random sampling"
+  "optimizer=hill_climbing_reference": "Hill climbing (the authors' pattern search)"

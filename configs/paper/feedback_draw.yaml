@@ -16,3 +16,8 @@ groups:
     - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
 axes:
   method.options.max_feedbacks: [0, 1, 2]
+# What the report's tables and figures call each compared setting.
+legends:
+  "method.options.max_feedbacks=0": "0 feedback rounds"
+  "method.options.max_feedbacks=1": "1 feedback round"
+  "method.options.max_feedbacks=2": "2 feedback rounds"

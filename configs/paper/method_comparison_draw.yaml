@@ -31,3 +31,8 @@ groups:
        llm.options.transcript: ../../assets/transcripts/draw_hash_proc3s.yaml}
     - {task.plugin: hash, method: cap,
        llm.options.transcript: ../../assets/transcripts/draw_hash_cap.yaml}
+# What the report's tables and figures call each compared setting.
+legends:
+  "method=mops,optimizer=cmaes": "MOPS (CMA-ES)"
+  "method=proc3s,optimizer=random_search": "PRoC3S"
+  "method=cap": "CaP"

@@ -28,3 +28,8 @@ groups:
        optimizer.options.include_x0: false, llm.options.transcript: ../../assets/transcripts/push_wall_proc3s.yaml}
     - {task.plugin: push_wall, environment: push_wall, method: cap,
        llm.options.transcript: ../../assets/transcripts/push_wall_cap.yaml}
+# What the report's tables and figures call each compared setting.
+legends:
+  "method=mops_push,optimizer=cmaes_push": "MOPS (CMA-ES)"
+  "method=proc3s_push,optimizer=random_search": "PRoC3S"
+  "method=cap": "CaP"

@@ -17,7 +17,7 @@ TARGET = 1.0
 WRONG_COUNT = 123456789.0
 INFEASIBLE = 1e10
 SIZE_PENALTY = 700.0
-MAX_ERROR = WRONG_COUNT  # where the reports' normalised performance reaches 0
+MAX_ERROR = 1500.0  # where the reports' normalised performance reaches 0 (mops::draw::kFigureMaxError)
 MIN_SIDE_PX = 40.0
 
 

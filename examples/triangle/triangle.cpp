@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include <mops/draw/geometry.hpp>  // the drawing domain's constants (kWrongCount, kInfeasible, kSizePenalty)
+#include <mops/draw/geometry.hpp>  // the drawing domain's constants (kWrongCount, kInfeasible, kSizePenalty, kFigureMaxError)
 #include <mops/draw/task.hpp>      // mops::draw::StrokeTask: a task over the strokes the camera saw
 
 namespace triangle {
@@ -33,8 +33,8 @@ class Triangle final : public mops::draw::StrokeTask {
     return "Draw an equilateral triangle on the whiteboard: three straight sides of equal length whose ends meet.";
   }
   double SuccessTarget() const override { return options_.target; }
-  // Optional: where the normalised performance of reports reaches 0 (the wrong-count constant).
-  double MaxError() const override { return mops::draw::kWrongCount; }
+  // Optional: where the normalised performance of reports reaches 0 (the drawing tasks' scale).
+  double MaxError() const override { return mops::draw::kFigureMaxError; }
 
  protected:
   // The strokes as the top camera saw them: start point and vector in pixels, in drawing order.

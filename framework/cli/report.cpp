@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "mops/error.hpp"
+#include "mops/experiment.hpp"
 #include "mops/html.hpp"
 #include "mops/log.hpp"
 #include "mops/run_record.hpp"
@@ -103,6 +104,15 @@ struct Group {
   int successes = 0, runs = 0;
 };
 
+// What the figures and tables call a compared setting: the sweep's `legends:` entry, else the
+// setting itself ("(all)" when the sweep compares nothing).
+std::map<std::string, std::string> g_legends;
+std::string Legend(const std::string& series) {
+  const auto it = g_legends.find(series);
+  if (it != g_legends.end()) return it->second;
+  return series.empty() ? "(all)" : series;
+}
+
 std::string GnuplotString(const std::string& s) {
   std::string q = "\"";
   for (char c : s) {
@@ -165,10 +175,67 @@ bool PerformanceFigure(const fs::path& dir, const std::vector<std::string>& task
   p << "plot ";
   for (std::size_t i = 0; i < series.size(); ++i) {
     p << (i ? ", " : "") << "'performance.dat' using " << 2 + 2 * i << ":" << 3 + 2 * i
-      << (i == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(series[i].empty() ? "(all)" : series[i]);
+      << (i == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(Legend(series[i]));
   }
   p << "\n";
   return Gnuplot(dir, "performance", p.str());
+}
+
+// The raw costs beside the normalised ones: the median best cost per task and setting on a log
+// axis, error bars from the 25th to the 75th percentile over seeds, the success target drawn.
+bool RawCostFigure(const fs::path& dir, const std::vector<std::string>& tasks, const std::vector<std::string>& series,
+                   const std::map<std::string, Group>& groups, const std::map<std::string, double>& targets) {
+  std::ostringstream d;
+  d << "# task";
+  for (const std::string& s : series) d << " \"" << s << "\" q25 q75";
+  d << "\n";
+  bool any = false;
+  double lo = INFINITY, hi = 0;
+  for (const std::string& t : tasks) {
+    d << GnuplotString(t.empty() ? "(no task)" : t);
+    for (const std::string& s : series) {
+      const auto it = std::find_if(groups.begin(), groups.end(),
+                                   [&](const auto& g) { return g.second.task == t && g.second.series == s; });
+      std::vector<double> positive;
+      if (it != groups.end()) {
+        for (double c : it->second.costs) {
+          if (std::isfinite(c) && c > 0) positive.push_back(c);
+        }
+      }
+      if (positive.empty()) {
+        d << " NaN NaN NaN";
+      } else {
+        const double q25 = Quantile(positive, 0.25), q75 = Quantile(positive, 0.75);
+        d << " " << Quantile(positive, 0.5) << " " << q25 << " " << q75;
+        lo = std::min(lo, q25);
+        hi = std::max(hi, q75);
+        any = true;
+      }
+    }
+    d << "\n";
+  }
+  if (!any) return false;
+  WriteFileAtomic(dir / "raw_cost.dat", d.str());
+  std::ostringstream p;
+  p << "set title 'best cost (median over seeds, error bars 25th-75th percentile; dashed: success target)'\n";
+  p << "set ylabel 'best cost (log)'\nset logscale y\nset grid ytics\n";
+  p << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n";
+  p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset key outside below center horizontal\n";
+  p << "set yrange [" << std::max(lo / 3, 1e-300) << ":" << hi * 3 << "]\n";
+  // Each task's target as a short dashed line over its cluster of bars.
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const auto it = targets.find(tasks[i]);
+    if (it == targets.end() || !(it->second > 0)) continue;
+    p << "set arrow from " << static_cast<double>(i) - 0.45 << "," << it->second << " to " << static_cast<double>(i) + 0.45
+      << "," << it->second << " nohead dt 2 lw 2 lc rgb '#228822' front\n";
+  }
+  p << "plot ";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    p << (i ? ", " : "") << "'raw_cost.dat' using " << 2 + 3 * i << ":" << 3 + 3 * i << ":" << 4 + 3 * i
+      << (i == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(Legend(series[i]));
+  }
+  p << "\n";
+  return Gnuplot(dir, "raw_cost", p.str());
 }
 
 // Best cost over evaluations for one task: median over seeds, band from the 25th to the 75th
@@ -204,10 +271,15 @@ bool CostFigure(const fs::path& dir, const std::string& stem, const std::string&
       hi = std::max(hi, q75);
     }
     WriteFileAtomic(dir / data, d.str());
-    const std::string title = g->series.empty() ? "(all)" : g->series;
-    p << (any ? ", " : "") << "'" << data << "' using 1:3:4 with filledcurves fs transparent solid 0.2 lc "
-      << k + 1 << " notitle, '" << data << "' using 1:2 with lines lw 2 lc " << k + 1 << " title "
-      << GnuplotString(title);
+    const std::string title = Legend(g->series);
+    if (length == 1) {  // a single-evaluation method (CaP): a marker with its spread, not an invisible line
+      p << (any ? ", " : "") << "'" << data << "' using 1:2:3:4 with yerrorbars pt 7 ps 1.5 lc " << k + 1
+        << " title " << GnuplotString(title);
+    } else {
+      p << (any ? ", " : "") << "'" << data << "' using 1:3:4 with filledcurves fs transparent solid 0.2 lc "
+        << k + 1 << " notitle, '" << data << "' using 1:2 with lines lw 2 lc " << k + 1 << " title "
+        << GnuplotString(title);
+    }
     any = true;
     ++k;
   }
@@ -217,6 +289,7 @@ bool CostFigure(const fs::path& dir, const std::string& stem, const std::string&
                         " (median over seeds, band 25th-75th percentile)")
        << "\n";
   plot << "set xlabel 'evaluation'\nset ylabel 'best cost so far'\nset grid\nset key top right\n";
+  plot << "set offsets graph 0.02, 0, 0, 0\n";  // a single-evaluation marker clear of the axis
   if (positive && hi / lo > 100) plot << "set logscale y\n";
   plot << "plot " << p.str() << "\n";
   return Gnuplot(dir, stem, plot.str());
@@ -331,6 +404,13 @@ int RunReport(const std::string& sweep_dir) {
                 " is not a sweep directory (no sweep.json); give the directory `mops sweep` printed");
   }
   const json manifest = json::parse(ReadFile(dir / "sweep.json"));
+  g_legends.clear();
+  if (manifest.contains("legends") && manifest["legends"].is_object()) {
+    for (const auto& [setting, legend] : manifest["legends"].items()) {
+      if (legend.is_string()) g_legends[setting] = legend.get<std::string>();
+    }
+  }
+  std::map<std::string, double> targets;  // per task, from its runs' results
   std::map<std::string, Group> groups;
   std::vector<std::string> missing;
   std::vector<std::string> tasks, series;  // in first-seen order
@@ -394,11 +474,8 @@ int RunReport(const std::string& sweep_dir) {
     Group& g = groups[key];
     if (g.runs == 0) {
       g.task = r.contains("task") && r["task"].is_string() ? r["task"].get<std::string>() : std::string();
-      std::vector<std::string> rest;
-      for (const std::string& p : parts) {
-        if (p.rfind("task=", 0) != 0) rest.push_back(p);
-      }
-      g.series = Join(rest);
+      if (r.contains("target") && r["target"].is_number()) targets[g.task] = r["target"].get<double>();
+      g.series = SettingOfLabel(label);
       if (std::find(tasks.begin(), tasks.end(), g.task) == tasks.end()) tasks.push_back(g.task);
       if (std::find(series.begin(), series.end(), g.series) == series.end()) series.push_back(g.series);
     }
@@ -420,7 +497,7 @@ int RunReport(const std::string& sweep_dir) {
   md << "| runs of | n | success | best cost (mean ± 1.96 std) | normalised performance (mean ± 1.96 std) | "
         "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
   csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
-         "evaluations_mean,wall_mean\n";
+         "evaluations_mean,wall_mean,legend\n";
   std::ostringstream table;  // the same table for report.html, sortable
   table << "<table class=\"sortable\" id=\"summary\"><thead><tr><th>runs of</th><th>n</th><th>success</th>"
            "<th>best cost (mean)</th><th>± 1.96 std</th><th>normalised performance (mean)</th><th>± 1.96 std</th>"
@@ -433,15 +510,16 @@ int RunReport(const std::string& sweep_dir) {
     const Stats p = MeanStd(g.performances);
     all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
     const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
-    md << "| " << key << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean)
+    const std::string shown = g_legends.count(g.series) ? key + " — " + g_legends[g.series] : key;
+    md << "| " << shown << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean)
        << " ± " << Fmt(1.96 * c.std) << " | "
        << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | " << Fmt(e.mean) << " | "
        << Fmt(w.mean) << " |\n";
     csv << '"' << key << "\",\"" << g.task << "\",\"" << g.series << "\"," << g.runs << ","
         << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
         << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
-        << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "\n";
-    table << "<tr><td>" << html::Escape(key) << "</td>" << Cell(g.runs) << "<td data-v=\""
+        << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "," << CsvField(Legend(g.series)) << "\n";
+    table << "<tr><td>" << html::Escape(shown) << "</td>" << Cell(g.runs) << "<td data-v=\""
           << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td>"
           << Cell(c.mean) << Cell(1.96 * c.std) << Cell(has_performance ? p.mean : NAN)
           << Cell(has_performance ? 1.96 * p.std : NAN) << Cell(e.mean) << Cell(w.mean) << "</tr>";
@@ -471,6 +549,7 @@ int RunReport(const std::string& sweep_dir) {
                                              [](const auto& g) { return !g.second.performances.empty(); });
     if (any_performance && PerformanceFigure(fig, tasks, series, groups))
       figures.push_back("figures/performance");
+    if (RawCostFigure(fig, tasks, series, groups, targets)) figures.push_back("figures/raw_cost");
     for (const std::string& t : tasks) {
       std::vector<const Group*> of_task;
       for (const std::string& s : series) {

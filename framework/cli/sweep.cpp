@@ -82,6 +82,8 @@ PreparedSweep Prepare(const GlobalFlags& flags, const SweepArgs& a) {
   manifest["base"] = fs::absolute(p.sweep.base).string();
   manifest["name"] = p.sweep.name;
   manifest["overrides"] = a.overrides;
+  manifest["legends"] = json::object();
+  for (const auto& [setting, legend] : p.sweep.legends) manifest["legends"][setting] = legend;
   manifest["runs"] = json::array();
   for (const SweepRun& run : p.sweep.runs) {
     json overrides = json::array();

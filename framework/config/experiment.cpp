@@ -3,6 +3,7 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 
 #include <algorithm>
+#include <sstream>
 #include <cctype>
 #include <cstdlib>
 #include <map>
@@ -673,7 +674,8 @@ Sweep LoadSweep(const fs::path& file) {
   if (!root.IsMap()) throw ConfigError(SourceLocation{file.string(), 1, 1}, "a sweep file must be a map");
   std::vector<Diagnostic> problems;
   const SweepSpec spec =
-      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}}, {"axes", "groups", "overrides"});
+      ParseOptions<SweepSpec>(&root, OptionsContext{"", "sweep", SourceLocation{file.string(), 1, 1}},
+                              {"axes", "groups", "overrides", "legends"});
   Sweep sweep;
   sweep.file = file;
   sweep.name = spec.name.empty() ? file.stem().string() : spec.name;
@@ -848,7 +850,43 @@ Sweep LoadSweep(const fs::path& file) {
       sweep.runs.push_back(std::move(run));
     }
   }
+  // Legends: a map from a compared setting to its name in reports; every key must be a setting.
+  if (const ConfigNode::Entry* entry = root.FindEntry("legends")) {
+    const ConfigNode& legends = entry->value;
+    if (!legends.IsMap()) {
+      problems.push_back(Diagnostic{legends.location(), "legends must be a map: setting (a run label without seed= and "
+                                                        "task=, e.g. \"method=cap\") -> the name reports give it"});
+    } else {
+      std::vector<std::string> settings;
+      for (const SweepRun& run : sweep.runs) {
+        const std::string setting = SettingOfLabel(run.label);
+        if (std::find(settings.begin(), settings.end(), setting) == settings.end()) settings.push_back(setting);
+      }
+      for (const ConfigNode::Entry& e : legends.entries()) {
+        if (!e.value.IsScalar()) {
+          problems.push_back(Diagnostic{e.value.location(), "the legend of '" + e.key + "' must be a string"});
+        } else if (std::find(settings.begin(), settings.end(), e.key) == settings.end()) {
+          problems.push_back(Diagnostic{e.key_location, "legend for '" + e.key + "', which no run of the sweep has; settings: " +
+                                                            JoinNames(settings) + "." + DidYouMean(e.key, settings)});
+        } else {
+          sweep.legends.emplace_back(e.key, e.value.scalar());
+        }
+      }
+    }
+    if (!problems.empty()) throw ConfigError(problems);
+  }
   return sweep;
+}
+
+std::string SettingOfLabel(const std::string& label) {
+  std::string setting, part;
+  std::istringstream in(label);
+  while (std::getline(in, part, ',')) {
+    if (part.empty() || part.rfind("seed=", 0) == 0 || part.rfind("task=", 0) == 0 || part.rfind("environment=", 0) == 0)
+      continue;
+    setting += (setting.empty() ? "" : ",") + part;
+  }
+  return setting;
 }
 
 std::vector<Experiment> ValidateSweep(const Sweep& sweep, const std::vector<Override>& extra,

@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <functional>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -267,6 +268,61 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
     EXPECT_GT(fs::file_size(dir.path() / "figures" / f), 40u) << f;
   }
   EXPECT_NE(r.out.find("figures/performance.png"), std::string::npos) << r.out;
+}
+
+// A sweep's legends name its settings in the tables and figures; the raw costs get their own
+// log-axis figure with each task's target; a single-evaluation setting is a marker, not a line.
+TEST(CliSweep, LegendsNameSettingsAndRawCostsHaveAFigure) {
+  testing::TempDir dir;
+  dir.Write("sweep.json", R"j({"legends": {"method=mops": "MOPS (CMA-ES)", "method=cap": "CaP"},
+    "runs": [{"label": "task=star,method=mops,seed=1", "dir": "run_0"}, {"label": "task=star,method=cap,seed=1", "dir": "run_1"},
+             {"label": "task=hash,environment=draw,method=mops,seed=1", "dir": "run_2"}]})j");
+  const char* header = kEvaluationsHeader;
+  const std::vector<std::tuple<std::string, std::string, double, int>> runs = {
+      {"run_0", "star", 0.8, 3}, {"run_1", "star", 40, 1}, {"run_2", "hash", 0.5, 3}};
+  for (const auto& [run, task, cost, n] : runs) {
+    dir.Write(run + "/result.json", "{\"task\": \"" + task + "\", \"target\": 1, \"success\": " +
+                                        (cost <= 1 ? "true" : "false") + ", \"best_cost\": " + std::to_string(cost) +
+                                        ", \"max_error\": 1500, \"normalised_performance\": 0.5, \"evaluations\": " +
+                                        std::to_string(n) + ", \"wall_s\": 1}");
+    std::string csv = header;
+    for (int i = 0; i < n; ++i) csv += "1," + std::to_string(i) + "," + std::to_string(cost * (n - i)) + ",1,-,0,0,0,0,0,0,0,0,,,,screen\n";
+    dir.Write(run + "/evaluations.csv", csv);
+    dir.Write(run + "/run.json", R"({"status": "completed", "name": "x"})");
+  }
+  const auto r = testing::RunCli({"report", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("| task=star,method=cap — CaP | 1 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| task=hash,environment=draw,method=mops — MOPS (CMA-ES) | 1 |"), std::string::npos) << r.out;
+  const fs::path fig = dir.path() / "figures";
+  EXPECT_GT(fs::file_size(fig / "raw_cost.png"), 100u);
+  const std::string raw = ReadFile(fig / "raw_cost.gp");
+  EXPECT_NE(raw.find("set logscale y"), std::string::npos) << raw;
+  EXPECT_NE(raw.find("title \"CaP\""), std::string::npos) << raw;
+  EXPECT_NE(raw.find("nohead dt 2"), std::string::npos) << raw;  // the targets
+  const std::string star = ReadFile(fig / "cost_star.gp");
+  EXPECT_NE(star.find("with yerrorbars pt 7 ps 1.5 lc 2 title \"CaP\""), std::string::npos) << star;
+  EXPECT_NE(star.find("with lines lw 2 lc 1 title \"MOPS (CMA-ES)\""), std::string::npos) << star;
+  // The hash run's setting is the star's (environment= is part of the task): one MOPS series.
+  EXPECT_NE(ReadFile(fig / "performance.gp").find("title \"MOPS (CMA-ES)\", 'performance.dat' using 4:5 title \"CaP\""),
+            std::string::npos)
+      << ReadFile(fig / "performance.gp");
+  EXPECT_NE(ReadFile(dir.path() / "report.csv").find(",CaP\n"), std::string::npos);
+  EXPECT_NE(ReadFile(dir.path() / "report.html").find("task=star,method=cap — CaP"), std::string::npos);
+}
+
+TEST(CliSweep, ALegendForASettingNoRunHasIsAnError) {
+  testing::TempDir dir;
+  dir.Write("configs/optimizer/cmaes.yaml", "plugin: cmaes\n");
+  dir.Write("configs/experiments/base.yaml", "defaults: {optimizer: cmaes}\nmethod: {plugin: bbo, options: {budget: 20}}\n");
+  const auto sweep = dir.Write("configs/sweeps/s.yaml", "base: ../experiments/base.yaml\nseeds: [1]\n"
+                                                        "axes:\n  optimizer: [cmaes]\nlegends:\n  optimizer=cmaez: CMA-ES\n");
+  const auto r = testing::RunCli({"validate", sweep.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(sweep.string() + ":6:3: legend for 'optimizer=cmaez', which no run of the sweep has; settings: "
+                       "optimizer=cmaes. Did you mean 'optimizer=cmaes'?"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(CliSweep, RunsEveryRunResumesAndReports) {

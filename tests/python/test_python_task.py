@@ -63,7 +63,7 @@ def test_a_python_task_runs_in_this_process_with_the_gil_released(workdir, sourc
     e = run.evaluations
     assert e["ok"].all() and np.isfinite(e["cost"]).all() and len(e["cost"]) == 12
     assert "connectivity=" in e["terms"][0] and "interior_angle=" in e["terms"][0]
-    assert run.result["max_error"] == 123456789.0
+    assert run.result["max_error"] == 1500.0
 
 
 def test_a_cost_that_raises_fails_its_evaluations_with_the_traceback_line(workdir, source):

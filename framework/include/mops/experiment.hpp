@@ -167,7 +167,14 @@ struct Sweep {
   std::string name;
   SweepMode mode = SweepMode::kCross;
   std::vector<SweepRun> runs;
+  /// `legends:` what reports call a compared setting (SettingOfLabel of the runs' labels),
+  /// e.g. "method=proc3s,optimizer=random_search" -> "PRoC3S"; in file order.
+  std::vector<std::pair<std::string, std::string>> legends;
 };
+
+/// A run label without its seed=, task= and environment= parts: the setting a report compares
+/// (the task, with the environment it needs, is the other axis of every figure).
+std::string SettingOfLabel(const std::string& label);
 
 /// True when the YAML file is a sweep (it has a top-level `base` key).
 bool IsSweepFile(const ConfigNode& root);

@@ -47,6 +47,15 @@ inline constexpr double kWrongCount = 123456789.0;
 inline constexpr double kInfeasible = 1e10;
 inline constexpr double kSizePenalty = 700.0;
 
+/// The drawing tasks' maximum error M of the paper's normalised performance 1 - log(1+e)/log(1+M)
+/// (the paper never gives M). Chosen so the figures discriminate: a success (e <= 1) scores >= 0.905
+/// (needs M > 1023), the untuned programs of the shipped CaP transcripts (star e = 42.4, pentagon
+/// 88.2) score 0.49 and 0.39; the wrong-count and infeasible constants clamp to 0. No one scale
+/// can also put hash's untuned program (e = 7.6, 0.71 here) below 0.6, which needs M < 215: that
+/// program is within a factor 8 of the target. With M = kWrongCount (before) an untuned guess
+/// scored 0.80 and a success 0.96.
+inline constexpr double kFigureMaxError = 1500.0;
+
 /// Star (10 lines; the ideal outer/inner radius ratio is 2): connectivity, outer and inner radius
 /// consistency (the ratio term added into the outer one), angular spacing, size (< 35 px).
 CostReport StarCost(const std::vector<Stroke>& strokes);

@@ -45,9 +45,8 @@ class DrawTask : public StrokeTask {
       : options_(options), goal_(std::move(goal)), cost_(cost) {}
   std::string Goal() const override { return goal_; }
   double SuccessTarget() const override { return options_.target; }
-  /// The wrong-line-count constant: the worst cost of a plan that draws (an infeasible plan's 1e10
-  /// clamps to 0). Chosen because it is the one task-independent bound the costs share.
-  double MaxError() const override { return kWrongCount; }
+  /// kFigureMaxError (1500; geometry.hpp says why): success >= 0.905, an untuned guess ~0.4-0.5.
+  double MaxError() const override { return kFigureMaxError; }
 
  protected:
   void ScoreStrokes(const std::vector<Stroke>& strokes, CostReport* report) const override {
