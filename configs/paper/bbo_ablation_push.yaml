@@ -19,6 +19,7 @@ groups:
     - {optimizer: hill_climbing}
     - {optimizer: random_search}
     - {optimizer: hill_climbing_reference}
+    - {optimizer: hill_climbing_fixed}
   task:
     - {task.plugin: push_line, environment: push, llm.options.transcript: ../../assets/transcripts/push_line_mops.yaml}
     - {task.plugin: push_circle, environment: push, llm.options.transcript: ../../assets/transcripts/push_circle_mops.yaml}
@@ -29,3 +30,4 @@ legends:
   "optimizer=hill_climbing": "Hill climbing (probabilistic, 1/5th rule)"
   "optimizer=random_search": "Random sampling"
   "optimizer=hill_climbing_reference": "Hill climbing (the authors' pattern search)"
+  "optimizer=hill_climbing_fixed": "Hill climbing (probabilistic, fixed proposal)"

@@ -1,7 +1,9 @@
 // Hill climbing in two flavours:
 //  - "probabilistic" (the paper's): Gaussian perturbations of the current point whose step size
 //    follows the 1/5th success rule, and worse moves accepted with probability
-//    exp(-(f' - f) / T), where the temperature T = temperature * |f| cools geometrically;
+//    exp(-(f' - f) / T), where the temperature T = temperature * |f| cools geometrically; with
+//    adapt_step: false the proposal stays N(x, sigma0^2) (a fixed generation distribution, the form
+//    of Romeo & Sangiovanni-Vincentelli's probabilistic hill climbing);
 //  - "pattern" (the reference release's): deterministic coordinate pattern search — for each
 //    dimension in order try +step then -step, restart from dimension 0 on the first improvement,
 //    halve the step after a full sweep without one.
@@ -21,6 +23,7 @@ struct HillClimbingOptions {
   double cooling = 0.995;
   int batch = 1;
   double min_step = 1e-12;
+  bool adapt_step = true;
 
   static void Declare(OptionsDeclaration<HillClimbingOptions>& d) {
     d.Add("mode", &HillClimbingOptions::mode, {{"probabilistic", Mode::kProbabilistic}, {"pattern", Mode::kPattern}},
@@ -37,6 +40,8 @@ struct HillClimbingOptions {
           "probabilistic: perturbations proposed per step (evaluated in parallel; the best is the proposal).")
         .InRange(1, 100000);
     d.Add("min_step", &HillClimbingOptions::min_step, "Stop when the step size falls below this.").AtLeast(0);
+    d.Add("adapt_step", &HillClimbingOptions::adapt_step,
+          "probabilistic: adapt the step size by the 1/5th success rule; false keeps sigma0 (a fixed proposal).");
   }
 };
 
@@ -97,9 +102,9 @@ class HillClimbing final : public Optimizer {
     const double damping = 1.0 + n_ / 2.0;
     bool accept = f < current_value_;
     if (accept) {
-      step_ *= std::exp(1.0 / damping);
+      if (options_.adapt_step) step_ *= std::exp(1.0 / damping);
     } else {
-      step_ *= std::exp(-0.25 / damping);
+      if (options_.adapt_step) step_ *= std::exp(-0.25 / damping);
       if (std::isfinite(f) && temperature_scale_ > 0) {
         const double temperature = temperature_scale_ * std::max(std::abs(current_value_), 1e-12);
         accept = std::isfinite(current_value_) && rng().Uniform() < std::exp(-(f - current_value_) / temperature);

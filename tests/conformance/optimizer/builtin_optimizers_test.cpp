@@ -116,6 +116,43 @@ TEST(HillClimbing, PatternModeIsTheReferencesCoordinateSearch) {
   EXPECT_NEAR(asked[4][0], 0.9, 1e-12);                   // -step: better again
 }
 
+// With adapt_step: false every proposal is N(current, sigma0^2), however many moves failed or
+// succeeded; with step adaptation the same run's step has shrunk far below sigma0.
+TEST(HillClimbing, AFixedProposalKeepsSigma0) {
+  for (const bool adapt : {false, true}) {
+    PluginPtr<Optimizer> opt = Make("hill_climbing", adapt ? "{sigma0: 0.5, temperature: 0}" : "{sigma0: 0.5, temperature: 0, adapt_step: false}");
+    OptimizerProblem p;
+    p.x0.assign(4, 0.0);
+    p.budget = 2001;
+    opt->Initialize(p, Rng(3));
+    std::vector<double> current = p.x0, steps;
+    double current_value = INFINITY;
+    while (!opt->Stopped()) {
+      const auto xs = opt->Ask();
+      if (xs.empty()) break;
+      const double v = EvaluateTestFunction("sphere", xs[0].data(), 4);
+      if (std::isfinite(current_value)) {
+        for (int i = 0; i < 4; ++i) steps.push_back(xs[0][i] - current[i]);
+      }
+      opt->Tell({v});
+      if (v < current_value) {  // greedy (temperature 0): the point moves only on improvement
+        current = xs[0];
+        current_value = v;
+      }
+    }
+    // The adaptive run may end early (its step shrinks below min_step at the optimum).
+    ASSERT_GT(steps.size(), adapt ? 800u : 7000u);
+    double q = 0;
+    for (std::size_t i = steps.size() - 800; i < steps.size(); ++i) q += steps[i] * steps[i];
+    const double late_sigma = std::sqrt(q / 800);  // the spread of the last 200 proposals
+    if (adapt) {
+      EXPECT_LT(late_sigma, 0.05);
+    } else {
+      EXPECT_NEAR(late_sigma, 0.5, 0.05);
+    }
+  }
+}
+
 TEST(RandomSearch, SamplesAroundX0WithinSigma0) {
   PluginPtr<Optimizer> opt = Make("random_search", "{sigma0: 0.025, batch: 50}");
   OptimizerProblem p;
