@@ -66,3 +66,27 @@ def test_ctrl_c_stops_the_run_cleanly_and_raises_keyboard_interrupt(workdir, sou
     assert 0 < result["evaluations"] < 20000  # what was evaluated is kept
     assert (workdir / "run" / "run.html").exists()
     assert signal.getsignal(signal.SIGINT) is handler  # Python's own handler is back
+
+
+def test_the_gil_is_released_while_the_host_works(workdir, source):
+    # A Python thread keeps counting while mops.run works (two evaluation threads, each taking the
+    # GIL only for the Python task's cost): with the GIL held for the run it would count nothing.
+    counted = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            counted[0] += 1
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    try:
+        before = counted[0]
+        run = mops.run(source / "examples/python/experiment.yaml", out=workdir / "run", progress=False,
+                       overrides=["run.workers=2", "method.options.budget=60", "method.options.stop_at_target=false"])
+        during = counted[0] - before
+    finally:
+        done.set()
+        counter.join()
+    assert run.status == "completed" and run.result["evaluations"] == 60
+    assert during > 1000, during
