@@ -218,7 +218,7 @@ bool RawCostFigure(const fs::path& dir, const std::vector<std::string>& tasks, c
   WriteFileAtomic(dir / "raw_cost.dat", d.str());
   std::ostringstream p;
   p << "set title 'best cost (median over seeds, error bars 25th-75th percentile; dashed: success target)'\n";
-  p << "set ylabel 'best cost (log)'\nset logscale y\nset grid ytics\n";
+  p << "set ylabel 'best cost (log)'\nset logscale y\nset format y '%g'\nset grid ytics\n";
   p << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n";
   p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset key outside below center horizontal\n";
   p << "set yrange [" << std::max(lo / 3, 1e-300) << ":" << hi * 3 << "]\n";
