@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "mops/config_node.hpp"
 #include "mops/error.hpp"
+#include "mops/experiment.hpp"
 #include "mops/log.hpp"
 #include "mops/plan_evaluation.hpp"
 #include "mops/program_search.hpp"
@@ -36,6 +37,8 @@ struct ProgramRun {
   std::string params;
   double cpu_seconds = 2.0;
   std::string json;  // --json: where to write the evaluation as JSON
+  std::string config;                  // --config: take the plugins from this experiment
+  std::vector<std::string> overrides;  // ... with these key.path=value overrides (as mops run)
 };
 
 std::string Num(double v) {
@@ -135,7 +138,42 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
   std::optional<PluginRegistry> registry;
   PluginPtr<Environment> environment;
   PluginPtr<Task> task;
-  if (!r.environment.empty()) {
+  PluginPtr<TrajectorySolver> solver;
+  PluginPtr<Simulator> simulator;
+  if (!r.config.empty()) {
+    // The experiment's environment, task, solver and simulator, composed and validated as `mops run`
+    // does (presets, group=name and key.path=value overrides), e.g. environment=draw_commanded.
+    if (!r.environment.empty() || !r.task.empty() || !r.environment_options.empty() || !r.task_options.empty() ||
+        !r.solver_options.empty() || !r.simulator_options.empty()) {
+      std::cerr << "error: give either --config (with overrides) or --environment/--task and their options\n";
+      return 2;
+    }
+    std::vector<std::filesystem::path> dirs;
+    for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
+    registry = PluginRegistry::Scan(dirs);
+    const Experiment e = ValidateExperiment(ComposeExperiment(r.config, ParseOverrides(r.overrides)), *registry);
+    const PluginSelection* env = e.Plugin(PluginKind::kEnvironment);
+    if (env == nullptr) {
+      std::cerr << "error: " << r.config << " has no environment (method '" << e.method() << "')\n";
+      return 2;
+    }
+    environment = registry->Create<Environment>(*env);
+    spec.state = environment->ProgramStateOf(environment->InitialScene());
+    spec.skills = environment->SkillNames();
+    const PluginSelection* t = e.Plugin(PluginKind::kTask);
+    const PluginSelection* so = e.Plugin(PluginKind::kSolver);
+    const PluginSelection* si = e.Plugin(PluginKind::kSimulator);
+    if (t != nullptr && so != nullptr && si != nullptr) {
+      task = registry->Create<Task>(*t);
+      solver = registry->Create<TrajectorySolver>(*so);
+      simulator = registry->Create<Simulator>(*si);
+      std::cout << "experiment: " << r.config << " (environment " << env->name << ", task " << t->name << ", solver "
+                << so->name << ", simulator " << si->name << ")\n";
+    }
+  } else if (!r.overrides.empty()) {
+    std::cerr << "error: overrides (" << r.overrides.front() << ") need --config\n";
+    return 2;
+  } else if (!r.environment.empty()) {
     std::vector<std::filesystem::path> dirs;
     for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
     registry = PluginRegistry::Scan(dirs);
@@ -218,8 +256,8 @@ int Run(const GlobalFlags& flags, const ProgramRun& r) {
     std::cout << ")\n";
   }
   if (environment && task) {
-    auto solver = registry->Create<TrajectorySolver>(r.solver, pointer(solver_options), OptionsContext{});
-    auto simulator = registry->Create<Simulator>(r.simulator, pointer(simulator_options), OptionsContext{});
+    if (!solver) solver = registry->Create<TrajectorySolver>(r.solver, pointer(solver_options), OptionsContext{});
+    if (!simulator) simulator = registry->Create<Simulator>(r.simulator, pointer(simulator_options), OptionsContext{});
     const PlanEvaluation e = EvaluatePlan(PlanPipeline{*environment, *solver, *simulator, *task}, plan.actions,
                                           environment->InitialScene(), 1e10);
     std::cout << "cost: " << Num(e.cost.total) << " (target " << Num(task->SuccessTarget()) << ")";
@@ -295,6 +333,12 @@ void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) 
   run->add_option("--skills", options.skills, "Allowed action names (default: any)")->delimiter(',');
   run->add_option("--params", options.params, "JSON: the flat parameter vector, or the program's own structure");
   run->add_option("--cpu-seconds", options.cpu_seconds, "CPU limit per call")->capture_default_str();
+  run->add_option("--config", options.config,
+                  "An experiment: its environment, task, solver and simulator (with their presets and options) "
+                  "instead of --environment/--task/--solver/--simulator")
+      ->check(CLI::ExistingFile);
+  run->add_option("overrides", options.overrides,
+                  "With --config: key.path=value and group=preset overrides, as mops run takes them");
   run->add_option("--json", options.json,
                   "With --task: also write the evaluation as JSON (cost, terms, outcome, peak torque ratio, tracking "
                   "error, peak contact force) to this file");

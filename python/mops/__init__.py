@@ -256,15 +256,16 @@ def report(directory):
             "missing": r.returncode == 1}
 
 
-def program_run(program, environment, task=None, params=None, simulator=None, solver=None, parameters=None,
-                options=None):
+def program_run(program, environment=None, task=None, params=None, simulator=None, solver=None, parameters=None,
+                options=None, config=None, overrides=None):
     """Runs one LLM program the way `mops program run` does (plans it, and with a task executes
     and scores the plan) and returns a dict: `cost`, `terms`, `error`, `outcome` (the environment's,
     e.g. strokes), `solve_s`, `simulate_s`, ... as `--json` writes them, plus `output` (what the
     command printed: parameters, plan) and `exit_code`. `program` is a .py file or a reply's text;
     `params` the flat vector or the program's own structure; `options` a dict of
-    {"environment"|"task"|"solver"|"simulator": {...}}. Without a task, only `output` and
-    `exit_code`."""
+    {"environment"|"task"|"solver"|"simulator": {...}}. Or `config`, an experiment file whose
+    environment, task, solver and simulator are used, with `overrides` as `run` takes them (e.g.
+    ["environment=draw_commanded"]). Without a task, only `output` and `exit_code`."""
     with tempfile.TemporaryDirectory(prefix="mops-program-") as tmp:
         if not os.path.exists(str(program)):
             path = os.path.join(tmp, "program.py")
@@ -272,7 +273,11 @@ def program_run(program, environment, task=None, params=None, simulator=None, so
                 f.write(program)
             program = path
         out = os.path.join(tmp, "out.json")
-        args = ["program", "run", "--program", program, "--environment", environment, "--json", out]
+        args = ["program", "run", "--program", program, "--json", out]
+        if config is not None:
+            args += ["--config", str(config)] + _strings(overrides)
+        elif environment is not None:
+            args += ["--environment", environment]
         for flag, value in (("--task", task), ("--simulator", simulator), ("--solver", solver),
                             ("--parameters", parameters)):
             if value is not None:
@@ -282,7 +287,7 @@ def program_run(program, environment, task=None, params=None, simulator=None, so
         for kind, value in (options or {}).items():
             args += ["--%s-options" % kind, json.dumps(value)]
         r = _call(args, check=False)
-        if r.returncode == 2 or (task is not None and not os.path.exists(out)):
+        if r.returncode == 2 or ((task is not None or config is not None) and not os.path.exists(out)):
             raise Error("mops program run failed (exit %d): %s" % (r.returncode, r.stderr.strip()[-4000:]))
         result = {}
         if os.path.exists(out):

@@ -236,6 +236,33 @@ TEST(CliProgram, WithAnEnvironmentAndTaskThePlanIsScored) {
   EXPECT_NE(wrong.exit_code, 0);
 }
 
+// --config takes the plugins of an experiment with mops run's presets and overrides.
+TEST(CliProgram, AnExperimentAndItsOverridesChooseThePlugins) {
+  const std::string source = MOPS_SOURCE_DIR;
+  testing::TempDir dir;
+  const ConfigNode replies = LoadYamlFile(source + "/assets/transcripts/draw_star_mops.yaml");
+  const auto reply = dir.Write("reply.md", replies.Find("replies")->items()[1].scalar());
+  const std::string config = source + "/configs/experiments/draw_star.yaml";
+  const auto plain = testing::RunCli({"program", "run", "--environment", "draw", "--task", "star", "--program", reply.string()});
+  auto r = testing::RunCli({"program", "run", "--program", reply.string(), "--config", config});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(environment draw, task star, solver aula, simulator kinematic)"), std::string::npos) << r.out;
+  const auto cost = [](const std::string& out) { return out.substr(out.find("cost: ")); };
+  EXPECT_EQ(cost(r.out), cost(plain.out));  // the same plugins and options as named by hand
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "--config", config, "task.options.target=50",
+                       "environment=draw_commanded"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(target 50)"), std::string::npos) << r.out;
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "--config", config, "simulator.options.bogus=1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("override 'simulator.options.bogus=1': unknown key 'bogus'"), std::string::npos) << r.err;
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "seed=2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("need --config"), std::string::npos) << r.err;
+  r = testing::RunCli({"program", "run", "--program", reply.string(), "--config", config, "--task", "star"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace mops
 

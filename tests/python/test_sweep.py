@@ -32,3 +32,15 @@ def test_program_run_plans_and_scores_a_program(source):
     assert "plan: 3 actions" in out["output"]
     assert len(out["outcome"]["strokes"]) == 3
     assert out["cost"] == 123456789.0  # a star of three lines: the wrong-count constant
+
+
+def test_program_run_with_an_experiment_and_overrides(source):
+    reply = yaml.safe_load((source / "assets/transcripts/draw_star_mops.yaml").read_text())["replies"][1]
+    config = source / "configs/experiments/draw_star.yaml"
+    plain = mops.program_run(reply, environment="draw", task="star")
+    out = mops.program_run(reply, config=config)
+    assert out["cost"] == plain["cost"] and "simulator kinematic" in out["output"]
+    out = mops.program_run(reply, config=config, overrides=["task.options.target=50"])
+    assert "(target 50)" in out["output"]
+    with pytest.raises(mops.Error, match="unknown key 'bogus'"):
+        mops.program_run(reply, config=config, overrides=["simulator.options.bogus=1"])
