@@ -136,11 +136,13 @@ MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, R
     optimizer.Tell(values);
     result.optimizer_seconds += Since(t);
     if (on_batch) on_batch(records, optimizer);
-    if (optimizer.Stopped()) break;
+    // A stop first: evaluations it cut short come back as the penalty, and a batch of equal
+    // penalties can make the optimiser report flat fitness, which is not why the run ended.
     if (stop.StopRequested()) {
       result.stop_reasons.push_back(StopReason{"stopped", stop.Cancelled() ? "the run was stopped" : "the run's time limit"});
       break;
     }
+    if (optimizer.Stopped()) break;
   }
   result.best = optimizer.best();
   result.stop_reasons.insert(result.stop_reasons.begin(), optimizer.stop_reasons().begin(),
