@@ -126,7 +126,8 @@ class DrawEnvironment final : public Environment {
       }
       const DrawLine line{v[0], v[1], v[2], v[3]};
       result->segments.push_back(
-          Segment{static_cast<int>(i), CompileDrawPlan({line}, scene.robot_ptr(), scene.base(), scene.q(), board_, skill_)});
+          Segment{static_cast<int>(i), CompileDrawPlan({line}, scene.robot_ptr(), scene.base(), scene.q(), board_, skill_),
+                  SegmentStart::kSimulated, {}, {}});
     }
     result->observe.frames = {kPen};
     result->observe.contact_pairs = {{kPen, kSurface}};

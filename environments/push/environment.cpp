@@ -131,7 +131,15 @@ class PushEnvironment final : public Environment {
   std::vector<SkillInfo> Skills() const override {
     return {{"push_motion", "Action(\"push_motion\", [start_x, start_y, end_x, end_y])",
              "moves the hand down to (start_x, start_y) just above the table and pushes in a straight line to "
-             "(end_x, end_y), in world metres"}};
+             "(end_x, end_y), in world metres"},
+            {"pick", "Action(\"pick\", [frame_name, pick_axis])",
+             "grasps the block named frame_name from above, the fingers closing along its pick_axis ('x', 'y', or "
+             "None: x if the block is at most 8 cm wide there); the block is carried by the next place_sr, which must "
+             "come before any other action"},
+            {"place_sr", "Action(\"place_sr\", [x, y, z, rotated, yaw])",
+             "puts the picked block with its centre at (x, y) on the table (z None) or at height z (above the table "
+             "top when below 0.65), turned 90 degrees about the pick axis if rotated is True, its heading set by yaw "
+             "(radians; None keeps it), then lets go"}};
   }
   const Scene& InitialScene() const override { return built_.scene; }
   ProgramState ProgramStateOf(const Scene& scene) const override {
@@ -152,9 +160,39 @@ class PushEnvironment final : public Environment {
  protected:
   void DoCompile(const std::vector<Action>& actions, const Scene& scene, CompileResult* result) const override {
     const char* names[] = {"start_x", "start_y", "end_x", "end_y"};
+    // A pick waiting for its place_sr: the body, the pick axis (0: x, 1: y) and the action.
+    std::string held;
+    int held_axis = 0;
+    std::size_t held_action = 0;
     for (std::size_t i = 0; i < actions.size(); ++i) {
       const Action& a = actions[i];
       const std::string which = "action " + std::to_string(i) + " ('" + a.name + "')";
+      const std::string pending =
+          held.empty() ? "" : "the pick of '" + held + "' (action " + std::to_string(held_action) + ") is pending";
+      if (a.name == "pick") {
+        if (!held.empty()) {
+          result->error = which + ": " + pending + "; place it with place_sr before the next pick";
+          return;
+        }
+        if (!ReadPick(a, which, scene, &held, &held_axis, &result->error)) return;
+        held_action = i;
+        continue;
+      }
+      if (a.name == "place_sr") {
+        if (held.empty()) {
+          result->error = which + ": nothing is picked; call Action(\"pick\", [frame_name, pick_axis]) first";
+          return;
+        }
+        Placement place;
+        if (!ReadPlacement(a, which, held_axis, &place, &result->error)) return;
+        AddPlace(static_cast<int>(i), held, held_axis, place, scene, result);
+        held.clear();
+        continue;
+      }
+      if (!held.empty()) {
+        result->error = which + ": " + pending + "; place it with place_sr before pushing";
+        return;
+      }
       double v[4];
       if (!ReadNumbers(a, i, names, v, &result->error)) return;
       for (int k = 0; k < 4; ++k) {
@@ -168,7 +206,8 @@ class PushEnvironment final : public Environment {
       try {
         result->segments.push_back(Segment{static_cast<int>(i),
                                            CompilePush({v[0], v[1]}, {v[2], v[3]}, scene.robot_ptr(), scene.base(),
-                                                       scene.q(), obstacles_, skill_)});
+                                                       scene.q(), obstacles_, skill_),
+                                           SegmentStart::kSimulated, {}, {}});
       } catch (const UsageError& e) {
         result->error = which + ": " + e.what();
         return;
@@ -176,6 +215,148 @@ class PushEnvironment final : public Environment {
     }
     result->observe.frames = {kGripper};
     result->ok = true;
+  }
+
+  // pick [frame_name, pick_axis]: a movable body of the scene and None, 'x' or 'y' (None: x when
+  // the body is narrow enough there for the gripper, else y).
+  static bool ReadPick(const Action& a, const std::string& which, const Scene& scene, std::string* body, int* axis,
+                       std::string* error) {
+    if (a.params.empty() || a.params.size() > 2) {
+      *error = which + " needs [frame_name, pick_axis], got " + std::to_string(a.params.size()) + " parameters";
+      return false;
+    }
+    const auto* name = std::get_if<std::string>(&a.params[0]);
+    if (name == nullptr) {
+      *error = which + ": frame_name must be a string (a block's name, e.g. 'block0')";
+      return false;
+    }
+    const Body* found = nullptr;
+    std::string movable;
+    for (const Body& b : scene.bodies()) {
+      const bool moves = b.mass > 0 && b.shape != Body::Shape::kPlane;
+      if (moves) movable += (movable.empty() ? "" : ", ") + b.name;
+      if (b.name == *name) found = &b;
+    }
+    if (found == nullptr || found->mass <= 0 || found->shape == Body::Shape::kPlane) {
+      *error = which + ": '" + *name + "' is not a body that can be picked; bodies: " + movable;
+      return false;
+    }
+    const ActionParam none;
+    const ActionParam& p = a.params.size() > 1 ? a.params[1] : none;
+    if (std::holds_alternative<std::monostate>(p)) {
+      const double wx = found->shape == Body::Shape::kBox ? found->size.x() : 2 * found->radius;
+      *axis = wx <= kMaxGraspWidth + 1e-9 ? 0 : 1;
+    } else if (const auto* s = std::get_if<std::string>(&p); s != nullptr && (*s == "x" || *s == "y")) {
+      *axis = *s == "x" ? 0 : 1;
+    } else if (s != nullptr && *s == "z") {
+      *error = which + ": pick axis 'z' is not offered: the hand grasps from above, closing its fingers along the "
+                       "body's x or y axis (the reference leaves 'z' with rotated=True undefined); use 'x', 'y' or None";
+      return false;
+    } else {
+      *error = which + ": pick_axis must be None, 'x' or 'y'";
+      return false;
+    }
+    *body = *name;
+    return true;
+  }
+
+  // place_sr [x, y, z, rotated, yaw]: numbers x, y; z a number or None (on the table); rotated a
+  // bool or None (False); yaw a number or None (the body keeps its heading).
+  static bool ReadPlacement(const Action& a, const std::string& which, int axis, Placement* place, std::string* error) {
+    if (a.params.size() != 5) {
+      *error = which + " needs 5 parameters [x, y, z, rotated, yaw] (z, rotated and yaw may be None), got " +
+               std::to_string(a.params.size());
+      return false;
+    }
+    auto number = [&](std::size_t k, const char* name, bool optional, std::optional<double>* out) {
+      if (optional && std::holds_alternative<std::monostate>(a.params[k])) return true;
+      const auto* v = std::get_if<double>(&a.params[k]);
+      if (v == nullptr || !std::isfinite(*v) || std::abs(*v) > 5) {
+        *error = which + ": " + name + " must be a number within 5 m" + (optional ? " or None" : "");
+        return false;
+      }
+      *out = *v;
+      return true;
+    };
+    std::optional<double> x, y;
+    if (!number(0, "x", false, &x) || !number(1, "y", false, &y) || !number(2, "z", true, &place->z)) return false;
+    place->x = *x;
+    place->y = *y;
+    if (const auto* r = std::get_if<bool>(&a.params[3])) {
+      place->rotated = *r;
+    } else if (!std::holds_alternative<std::monostate>(a.params[3])) {
+      *error = which + ": rotated must be True, False or None";
+      return false;
+    }
+    if (std::holds_alternative<std::monostate>(a.params[4])) return true;
+    const auto* yaw = std::get_if<double>(&a.params[4]);
+    if (yaw == nullptr || !std::isfinite(*yaw) || std::abs(*yaw) > 100) {
+      *error = which + ": yaw must be a number (radians) or None";
+      return false;
+    }
+    place->yaw = *yaw;
+    (void)axis;
+    return true;
+  }
+
+  // The three motions of place_sr, each built from the world as the previous one left it: reach the
+  // grasp (the robot's contacts with the body off: the open fingers straddle it), carry the body
+  // welded to the fingertips onto the placement, back off (contacts still off) and let it rest.
+  void AddPlace(int action, const std::string& body, int axis, const Placement& place, const Scene& scene,
+                CompileResult* result) const {
+    const auto robot = scene.robot_ptr();
+    const Pose base = scene.base();
+    const std::vector<Body> obstacles = obstacles_;
+    const PushSkillOptions skill = skill_;
+    auto placeholder = [&] { return TrajectoryProblem(robot, base, scene.q(), 1, skill.dt); };
+    Segment reach{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
+    reach.problem_at = [=](const Scene& world) {
+      const Pose grasp = GraspPose(world.body(body), axis, world.WorldPose(kGripper).R.col(0));
+      return CompileGraspMotion(GraspMotion::kReach, grasp, 0, robot, base, world.q(), obstacles, skill);
+    };
+    Segment carry{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, true}}};
+    carry.problem_at = [=](const Scene& world) {
+      const Body& b = world.body(body);
+      const Pose hold = b.pose.Inverse() * world.WorldPose(kGripper);  // the fingertips in the body's frame
+      // Four ways to put a box as asked: the axis up or down (the reference tries both), and either
+      // of its two headings 180 degrees apart (the same box). The hand takes the one it turns least
+      // to reach, preferring a hand pointing away from the robot (one turned back towards its own
+      // base is rarely reachable).
+      const Pose now = world.WorldPose(kGripper);
+      Eigen::Vector3d out = PlacePose(b, axis, place).p - base.p;
+      out.z() = 0;
+      out = out.norm() > 1e-9 ? Eigen::Vector3d(out.normalized()) : Eigen::Vector3d::UnitX();
+      Pose goal;
+      double best = INFINITY;
+      for (const bool down : {false, true}) {
+        Placement option = place;
+        option.down = down;
+        for (const double half_turns : {0.0, 1.0}) {
+          Pose target = PlacePose(b, axis, option);
+          if (b.shape == Body::Shape::kBox || half_turns == 0) {
+            target.R = Eigen::AngleAxisd(half_turns * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix() * target.R;
+          }
+          const Pose hand = target * hold;
+          const double turn = Eigen::AngleAxisd(hand.R * now.R.transpose()).angle();
+          const double score = turn - 0.5 * hand.R.col(2).dot(out);
+          if (score < best - 1e-12) {
+            best = score;
+            goal = hand;
+          }
+        }
+      }
+      const double extent = b.shape == Body::Shape::kBox ? b.size.norm() / 2 : b.radius;
+      return CompileGraspMotion(GraspMotion::kCarry, goal, extent, robot, base, world.q(), obstacles, skill);
+    };
+    Segment release{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
+    release.problem_at = [=](const Scene& world) {
+      Pose back = world.WorldPose(kGripper);
+      back.p -= 0.08 * back.R.col(2);
+      return CompileGraspMotion(GraspMotion::kRelease, back, 0, robot, base, world.q(), obstacles, skill);
+    };
+    result->segments.push_back(std::move(reach));
+    result->segments.push_back(std::move(carry));
+    result->segments.push_back(std::move(release));
   }
 
   std::shared_ptr<const Outcome> DoInterpret(const Scene& scene, const PlanExecution& plan,
@@ -189,7 +370,7 @@ class PushEnvironment final : public Environment {
     const Eigen::VectorXd q = rollout.final_q.size() == scene.robot().dofs() ? rollout.final_q : scene.q();
     outcome->gripper = scene.WorldPoseAt(kGripper, q.data()).p;
     for (std::size_t i = 0; i < plan.actions.size(); ++i) {
-      if (plan.Feasible(i)) continue;
+      if (plan.Feasible(i) || plan.actions[i].name == "pick") continue;  // a pick moves with its place_sr
       if (outcome->infeasible_actions.empty()) {
         const SolveStatus s = i < plan.statuses.size() ? plan.statuses[i] : SolveStatus::kNotSet;
         outcome->infeasible = "action " + std::to_string(i) + " ('" + plan.actions[i].name + "') " +

@@ -234,7 +234,7 @@ std::vector<fs::path> ConfigRoots(const fs::path& config_file) {
   }
   // The installed presets: beside the program (<prefix>/bin/mops) and beside the framework library
   // (<prefix>/lib/libmops_framework.so, for a program that is not mops, e.g. Python).
-  for (const fs::path anchor : {boost::dll::program_location(ec).parent_path(), boost::dll::this_line_location(ec).parent_path()}) {
+  for (const fs::path& anchor : {boost::dll::program_location(ec).parent_path(), boost::dll::this_line_location(ec).parent_path()}) {
     const fs::path installed = anchor.parent_path() / "share" / "mops" / "configs";
     if (!anchor.empty() && fs::is_directory(installed, ec)) add(installed);
   }

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "mops/error.hpp"
+
 namespace mops {
 namespace {
 
@@ -53,6 +55,28 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
   std::int64_t solution_values = 0;
   for (Segment& segment : e.compile.segments) {
     const std::size_t a = static_cast<std::size_t>(segment.action);
+    // "action 1 ('place_sr')", and "motion 2 of 3" when the action has several segments.
+    auto which = [&] {
+      int index = 0, count = 0;
+      for (const Segment& s : e.compile.segments) {
+        if (s.action != segment.action) continue;
+        ++count;
+        if (&s <= &segment) ++index;
+      }
+      std::string w = "action " + std::to_string(segment.action) + " ('" + actions[a].name + "')";
+      if (count > 1) w += ", motion " + std::to_string(index) + " of " + std::to_string(count);
+      return w;
+    };
+    if (segment.problem_at) {  // a motion towards the world as the earlier segments left it
+      try {
+        segment.problem = segment.problem_at(*state);
+      } catch (const UsageError& error) {
+        e.execution.statuses[a] = SolveStatus::kInfeasible;
+        e.worst_status = SolveStatus::kInfeasible;
+        if (e.error.empty()) e.error = which() + ": " + error.what();
+        break;  // later actions are not attempted
+      }
+    }
     segment.problem.set_q_start(segment.start == SegmentStart::kPlanned ? planned_end : state->q());
     e.trajectory.dt = segment.problem.dt();
     t = Clock::now();
@@ -68,10 +92,19 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
     if (r.status != SolveStatus::kConverged) {
       e.worst_status = r.status;
       if (e.error.empty()) {
-        e.error = "action " + std::to_string(segment.action) + " ('" + actions[a].name + "'): the solver returned " +
+        e.error = which() + ": the solver returned " +
                   std::string(ToString(r.status)) + (r.message.empty() ? "" : " (" + r.message + ")");
       }
       break;  // later actions are not attempted
+    }
+    for (Body& body : state->mutable_bodies()) {
+      body.held_by.clear();
+      body.carried = false;
+      for (const Grasp& g : segment.grasps) {
+        if (g.body != body.name) continue;
+        body.held_by = g.link;
+        body.carried = g.carried;
+      }
     }
     t = Clock::now();
     Rollout piece = p.simulator.Simulate(*state, r.trajectory, e.compile.observe, stop.Within(p.simulate_time_s));
@@ -93,7 +126,7 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
       if (e.rollout.bodies.size() == state->bodies().size()) state->mutable_bodies() = e.rollout.bodies;
     } else {
       if (e.error.empty()) {
-        e.error = "action " + std::to_string(segment.action) + " ('" + actions[a].name + "'): the simulator returned " +
+        e.error = which() + ": the simulator returned " +
                   std::string(ToString(e.rollout.status)) +
                   (e.rollout.message.empty() ? "" : " (" + e.rollout.message + ")");
       }
@@ -107,6 +140,12 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
     e.rollout.executed.dofs = n;
     e.rollout.traces.resize(e.compile.observe.frames.size());
     for (std::size_t i = 0; i < e.rollout.traces.size(); ++i) e.rollout.traces[i].frame = e.compile.observe.frames[i];
+  }
+  for (std::vector<Body>* bodies : {&state->mutable_bodies(), &e.rollout.bodies}) {  // grasps last one segment
+    for (Body& body : *bodies) {
+      body.held_by.clear();
+      body.carried = false;
+    }
   }
   e.final_scene = state;
   if (!solutions->empty() && solution_values <= p.max_kept_solution_values) e.solutions = std::move(solutions);

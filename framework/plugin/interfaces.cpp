@@ -226,6 +226,15 @@ Rollout Simulator::Simulate(const Scene& scene, const Trajectory& trajectory, co
     (void)scene.BodyIndex(b);
   }
   Rollout rollout;
+  for (const Body& b : scene.bodies()) {
+    if (b.held_by.empty()) continue;
+    (void)scene.robot().LinkIndex(b.held_by);  // throws naming it
+    if (!SupportsGrasps()) {
+      rollout.status = SimulationStatus::kFailed;
+      rollout.message = "this simulator does not simulate grasps (body '" + b.name + "' is held by '" + b.held_by + "')";
+      return rollout;
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   DoSimulate(scene, trajectory, observe, stop, &rollout);
   rollout.seconds = SecondsSince(start);
@@ -281,6 +290,11 @@ CompileResult Environment::Compile(const std::vector<Action>& actions, const Sce
       result.ok = false;
       result.error = "the environment compiled a segment for action " + std::to_string(s.action) + " of a plan of " +
                      std::to_string(actions.size());
+    }
+    for (const Grasp& g : s.grasps) {
+      if (!result.ok) break;
+      (void)scene.BodyIndex(g.body);          // throws ConfigError naming it: the plugin's bug
+      (void)scene.robot().LinkIndex(g.link);
     }
   }
   return result;

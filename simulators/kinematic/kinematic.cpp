@@ -1,5 +1,5 @@
 // kinematic: plays the solved trajectory exactly as commanded (no dynamics, nothing but the robot
-// moves). It traces the requested frames at every step and reports a (frame, body) pair in contact
+// and the bodies it carries moves). It traces the requested frames at every step and reports a (frame, body) pair in contact
 // while the frame's point is within `contact_tolerance` of the body's surface (signed distance);
 // contact forces are not known.
 #include <algorithm>
@@ -24,6 +24,7 @@ struct KinematicOptions {
 class Kinematic final : public Simulator {
  public:
   explicit Kinematic(const KinematicOptions& o) : o_(o) {}
+  bool SupportsGrasps() const override { return true; }
 
  protected:
   void DoSimulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
@@ -33,6 +34,12 @@ class Kinematic final : public Simulator {
     rollout->final_q = trajectory.empty() ? scene.q()
                                           : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
                                                 trajectory.row(trajectory.steps - 1), trajectory.dofs));
+    // A carried body keeps its pose relative to the link that holds it.
+    for (Body& body : rollout->bodies) {
+      if (body.held_by.empty() || !body.carried) continue;
+      const Pose relative = scene.WorldPose(body.held_by).Inverse() * body.pose;
+      body.pose = scene.WorldPoseAt(body.held_by, rollout->final_q.data()) * relative;
+    }
     for (const std::string& frame : observe.frames) {
       FrameTrace trace{frame, {}};
       trace.poses.reserve(static_cast<std::size_t>(trajectory.steps));

@@ -162,6 +162,7 @@ struct CompiledModel {
 class Mujoco final : public Simulator {
  public:
   explicit Mujoco(const MujocoOptions& o) : o_(o) { static ErrorHandler handler; }
+  bool SupportsGrasps() const override { return true; }
 
  protected:
   void DoSimulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
@@ -313,10 +314,48 @@ class Mujoco final : public Simulator {
       }
     };
 
+    // Carried bodies: each keeps its pose relative to the link holding it, driven on its free joint
+    // before every step with the velocity of its last move (so contacts see it moving).
+    struct Carried {
+      std::size_t body;
+      std::string link;
+      Pose relative, last;
+    };
+    std::vector<Carried> carried;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (!bodies[b].carried || bodies[b].held_by.empty() || cm->body_qpos[b] < 0) continue;
+      const Pose link = scene.WorldPose(bodies[b].held_by);
+      carried.push_back({b, bodies[b].held_by, link.Inverse() * bodies[b].pose, bodies[b].pose});
+    }
+    auto drive_carried = [&](double h_step) {
+      if (carried.empty()) return;
+      const Eigen::VectorXd q = current_q();
+      for (Carried& c : carried) {
+        const Pose at = scene.WorldPoseAt(c.link, q.data()) * c.relative;
+        double* pos = d->qpos + cm->body_qpos[c.body];
+        double* vel = d->qvel + cm->body_qvel[c.body];
+        const Eigen::Quaterniond quat(at.R);
+        for (int i = 0; i < 3; ++i) pos[i] = at.p[i];
+        pos[3] = quat.w();
+        pos[4] = quat.x();
+        pos[5] = quat.y();
+        pos[6] = quat.z();
+        const Eigen::Vector3d v = (at.p - c.last.p) / h_step;
+        const Eigen::AngleAxisd turn(at.R * c.last.R.transpose());  // world frame
+        const Eigen::Vector3d w = at.R.transpose() * (turn.axis() * (turn.angle() / h_step));  // free joints: local
+        for (int i = 0; i < 3; ++i) {
+          vel[i] = v[i];
+          vel[3 + i] = w[i];
+        }
+        c.last = at;
+      }
+    };
+
     bool woke = false;
     std::vector<char> saturated(static_cast<std::size_t>(n), 0);
     auto physics_step = [&](double time) {
       reference.At(time, &q_ref, &v_ref);
+      drive_carried(m->opt.timestep);
       mj_step1(m, d);
       // The servo torque kp (q_ref - q) + kv (v_ref - v), clamped at the joint's effort. Unclamped,
       // its damping part is joint damping (the integrators treat it implicitly) and the motor gives
@@ -424,6 +463,7 @@ class Mujoco final : public Simulator {
     }
     std::sort(rollout->contacts.begin(), rollout->contacts.end(),
               [](const ContactInterval& x, const ContactInterval& y) { return x.first_step < y.first_step; });
+    drive_carried(h);  // where the hand holds them now
     rollout->final_q = current_q();
     rollout->bodies = bodies;
     for (std::size_t b = 0; b < bodies.size(); ++b) rollout->bodies[b].pose = body_pose(b);
@@ -470,6 +510,9 @@ class Mujoco final : public Simulator {
       if (movable[b]) top = std::max(top, bodies[b].pose.p.z() + BoundingRadius(bodies[b]));
     }
     if (!o_.freeze_unreachable) return movable;
+    bool carrying = false;
+    for (const Body& b : bodies) carrying |= b.carried;
+    if (carrying) return movable;  // what a carried body sweeps is not in the hand's tube
     const RobotModel& robot = scene.robot();
     // Distance from each body's centre to the tube (its shapes' surfaces), over the low steps.
     std::vector<double> distance(bodies.size(), INFINITY);
@@ -492,7 +535,7 @@ class Mujoco final : public Simulator {
     }
     std::vector<char> active(bodies.size(), 0);
     for (std::size_t b = 0; b < bodies.size(); ++b) {
-      active[b] = movable[b] && distance[b] < BoundingRadius(bodies[b]) + o_.freeze_margin;
+      active[b] = movable[b] && (distance[b] < BoundingRadius(bodies[b]) + o_.freeze_margin || !bodies[b].held_by.empty());
     }
     return active;
   }
@@ -598,8 +641,10 @@ class Mujoco final : public Simulator {
       }
       x << "<body name=\"" << Xml(body.name) << "\"" << (active[b] ? "" : " mocap=\"true\"") << ">\n";
       if (active[b]) x << "<freejoint name=\"" << Xml(body.name) << "\"/>\n";
-      // A frozen body touches what moves (the hand, moving bodies), not the static world.
-      geom(type, size, Pose{}, body.friction, active[b] ? 1 : 0, 3, 0, body.color, "mass=\"" + Num(body.mass) + "\"");
+      // A frozen body touches what moves (the hand, moving bodies), not the static world; a held
+      // body does not touch the robot (conaffinity without the robot's bit 2).
+      geom(type, size, Pose{}, body.friction, active[b] ? 1 : 0, body.held_by.empty() ? 3 : 1, 0, body.color,
+           "mass=\"" + Num(body.mass) + "\"");
       x << "</body>\n";
     }
     x << "</worldbody>\n<actuator>\n";

@@ -14,6 +14,7 @@
 #include "mops/push/costs.hpp"
 #include "mops/push/outcome.hpp"
 #include "mops/push/scene.hpp"
+#include "mops/push/skill.hpp"
 #include "mops/push/task.hpp"
 #include "test_support.hpp"
 
@@ -115,8 +116,83 @@ TEST(PushEnvironment, MalformedPushesAreNamed) {
   EXPECT_EQ(r.error, "action 1 ('push_motion') needs 4 numbers [start_x, start_y, end_x, end_y], got 3");
   r = env->Compile({{"push_motion", {0.1, std::string("x"), 0.3, 0.2}}}, scene);
   EXPECT_EQ(r.error, "action 0 ('push_motion'): start_y is not a number");
-  r = env->Compile({{"pick", {std::string("block0"), std::monostate{}}}}, scene);
-  EXPECT_NE(r.error.find("action 0 ('pick') is not a skill"), std::string::npos) << r.error;
+  r = env->Compile({{"push_and_pray", {0.1, 0.2}}}, scene);
+  EXPECT_NE(r.error.find("action 0 ('push_and_pray') is not a skill"), std::string::npos) << r.error;
+}
+
+TEST(PushEnvironment, MalformedPicksAndPlacementsAreNamed) {
+  auto env = Make<Environment>("push");
+  const Scene& scene = env->InitialScene();
+  const ActionParam none;
+  const std::string b0 = "block0";
+  auto error = [&](const std::vector<Action>& plan) { return env->Compile(plan, scene).error; };
+  EXPECT_EQ(error({{"place_sr", {0.1, 0.2, none, none, none}}}),
+            "action 0 ('place_sr'): nothing is picked; call Action(\"pick\", [frame_name, pick_axis]) first");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"push_motion", {0.1, 0.2, 0.3, 0.2}}}),
+            "action 1 ('push_motion'): the pick of 'block0' (action 0) is pending; place it with place_sr before pushing");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"pick", {std::string("block1"), none}}}),
+            "action 1 ('pick'): the pick of 'block0' (action 0) is pending; place it with place_sr before the next pick");
+  EXPECT_EQ(error({{"pick", {std::string("table"), none}}}),
+            "action 0 ('pick'): 'table' is not a body that can be picked; bodies: block0, block1, block2, block3, block4, block5");
+  EXPECT_EQ(error({{"pick", {std::string("blok0"), none}}}).substr(0, 40), "action 0 ('pick'): 'blok0' is not a body");
+  EXPECT_NE(error({{"pick", {b0, std::string("z")}}}).find("pick axis 'z' is not offered"), std::string::npos);
+  EXPECT_EQ(error({{"pick", {b0, 1.0}}}), "action 0 ('pick'): pick_axis must be None, 'x' or 'y'");
+  EXPECT_EQ(error({{"pick", {0.5, none}}}), "action 0 ('pick'): frame_name must be a string (a block's name, e.g. 'block0')");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"place_sr", {0.1, 0.2}}}),
+            "action 1 ('place_sr') needs 5 parameters [x, y, z, rotated, yaw] (z, rotated and yaw may be None), got 2");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"place_sr", {0.1, none, none, none, none}}}),
+            "action 1 ('place_sr'): y must be a number within 5 m");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"place_sr", {0.1, 0.2, none, 1.0, none}}}),
+            "action 1 ('place_sr'): rotated must be True, False or None");
+  EXPECT_EQ(error({{"pick", {b0, none}}, {"place_sr", {0.1, 0.2, none, true, std::string("north")}}}),
+            "action 1 ('place_sr'): yaw must be a number (radians) or None");
+  const CompileResult ok = env->Compile({{"pick", {b0, none}}, {"place_sr", {0.1, 0.2, none, false, 0.3}}}, scene);
+  ASSERT_TRUE(ok.ok) << ok.error;
+  ASSERT_EQ(ok.segments.size(), 3u) << "reach, carry, release";
+  EXPECT_FALSE(ok.segments[0].grasps.at(0).carried);
+  EXPECT_TRUE(ok.segments[1].grasps.at(0).carried);
+  EXPECT_FALSE(ok.segments[2].grasps.at(0).carried);
+}
+
+TEST(PushSkill, PlacementsFollowTheReferencesAxisRules) {
+  Body b;
+  b.name = "b";
+  b.size = {0.06, 0.05, 0.04};
+  b.pose.p = {0.1, 0.3, 0.67};
+  b.pose.R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  push::Placement on_table{0.2, 0.25, std::nullopt, false, std::nullopt};
+  Pose p = push::PlacePose(b, 0, on_table);
+  EXPECT_NEAR((p.p - Eigen::Vector3d(0.2, 0.25, 0.65 + 0.02 + 0.001)).norm(), 0, 1e-12) << "on the table";
+  EXPECT_NEAR((p.R - b.pose.R).norm(), 0, 1e-12) << "no yaw: the heading is kept";
+  // A yaw sets the body's y axis to (cos psi, -sin psi, 0), psi = yaw + pi/2.
+  push::Placement turned = on_table;
+  turned.yaw = 0.3;
+  p = push::PlacePose(b, 0, turned);
+  const double psi = 0.3 + std::numbers::pi / 2;
+  EXPECT_NEAR((p.R.col(1) - Eigen::Vector3d(std::cos(psi), -std::sin(psi), 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR(p.R.determinant(), 1, 1e-12);
+  // rotated: pick axis x puts the y axis up (resting on its 5 cm side), pick axis y the x axis.
+  push::Placement rotated = on_table;
+  rotated.rotated = true;
+  p = push::PlacePose(b, 0, rotated);
+  EXPECT_NEAR(p.R(2, 1), 1, 1e-12);
+  EXPECT_NEAR(p.p.z(), 0.65 + 0.025 + 0.001, 1e-12);
+  p = push::PlacePose(b, 1, rotated);
+  EXPECT_NEAR(p.R(2, 0), 1, 1e-12);
+  EXPECT_NEAR(p.R.determinant(), 1, 1e-12);
+  push::Placement high = on_table;
+  high.z = 0.1;  // below the table top: above it
+  EXPECT_NEAR(push::PlacePose(b, 0, high).p.z(), 0.75, 1e-12);
+  high.z = 0.8;
+  EXPECT_NEAR(push::PlacePose(b, 0, high).p.z(), 0.8, 1e-12);
+  // The grasp: fingertips at the centre, the hand down, the finger axis along the pick axis.
+  const Pose g = push::GraspPose(b, 1, Eigen::Vector3d::UnitX());
+  EXPECT_NEAR((g.p - b.pose.p).norm(), 0, 1e-12);
+  EXPECT_NEAR(g.R(2, 2), -1, 1e-12);
+  EXPECT_NEAR(std::abs(g.R.col(1).dot(b.pose.R.col(1))), 1, 1e-12);
+  Body wide = b;
+  wide.size.x() = 0.1;
+  EXPECT_THROW(push::GraspPose(wide, 0, Eigen::Vector3d::UnitX()), UsageError);
 }
 
 // A scene with the robot, the table and one block of the six (the others removed).
@@ -220,6 +296,61 @@ TEST(MujocoPush, APushThatMissesLeavesTheBlockExactlyWhereItWas) {
   const Pose& end = p.body("block5").pose;
   EXPECT_EQ(start.p, end.p) << "unreachable bodies are frozen, not simulated";
   EXPECT_EQ(start.R, end.R);
+}
+
+TEST(MujocoPush, PickAndPlaceCarriesABlockWhereTheProgramSays) {
+  // Reached from above, welded to the fingertips during the carry, let go: block0 ends on the table
+  // at (0, 0.35), upright, with the yaw's heading; block1 is put on block3 (a stack that stands);
+  // the blocks nothing touched stay where they were.
+  const Scene& scene = Make<Environment>("push")->InitialScene();
+  const ActionParam none;
+  const double b3x = scene.body("block3").pose.p.x(), b3y = scene.body("block3").pose.p.y();
+  const Pushed p = Push(scene, {{"pick", {std::string("block0"), none}},
+                                {"place_sr", {0.0, 0.35, none, false, 0.5}},
+                                {"pick", {std::string("block1"), std::string("x")}},
+                                {"place_sr", {b3x, b3y, 0.675 + 0.05, none, none}}});
+  ASSERT_TRUE(p.e.error.empty()) << p.e.error;
+  const push::BodyState& b0 = p.body("block0");
+  EXPECT_NEAR(b0.pose.p.x(), 0.0, 0.01);
+  EXPECT_NEAR(b0.pose.p.y(), 0.35, 0.01);
+  EXPECT_NEAR(b0.pose.p.z(), 0.65 + 0.059 / 2, 0.003) << "on the table";
+  EXPECT_GT(b0.pose.R(2, 2), 0.999) << "upright";
+  const double psi = 0.5 + std::numbers::pi / 2;  // its y axis along (cos psi, -sin psi, 0), up to the sign
+  EXPECT_GT(std::abs(b0.pose.R.col(1).dot(Eigen::Vector3d(std::cos(psi), -std::sin(psi), 0))), 0.995);
+  const push::BodyState& b1 = p.body("block1");
+  EXPECT_NEAR(b1.pose.p.x(), b3x, 0.01);
+  EXPECT_NEAR(b1.pose.p.y(), b3y, 0.01);
+  EXPECT_NEAR(b1.pose.p.z(), 0.65 + 0.05 + 0.059 / 2, 0.004) << "resting on block3";
+  for (const char* still : {"block2", "block4", "block5"}) {
+    EXPECT_LT((p.body(still).pose.p - scene.body(still).pose.p).norm(), 1e-3) << still;
+  }
+}
+
+TEST(PushPipeline, GraspsRunKinematicallyAndASimulatorWithoutThemSaysSo) {
+  // The kinematic simulator carries the block exactly; quasistatic does not model grasps and fails
+  // the plan with a message naming the body; a block too wide for the gripper is infeasible.
+  auto env = Make<Environment>("push");
+  auto aula = Make<TrajectorySolver>("aula");
+  WhereItWent task;
+  const Scene& scene = env->InitialScene();
+  const ActionParam none;
+  const std::vector<Action> plan = {{"pick", {std::string("block5"), none}}, {"place_sr", {0.2, 0.3, none, none, none}}};
+  auto kinematic = Make<Simulator>("kinematic");
+  const PlanEvaluation k = EvaluatePlan(PlanPipeline{*env, *aula, *kinematic, task}, plan, scene, 1e10);
+  ASSERT_TRUE(k.error.empty()) << k.error;
+  const push::BodyState* b5 = dynamic_cast<const push::PushOutcome&>(*k.outcome).Find("block5");
+  EXPECT_NEAR((b5->pose.p.head<2>() - Eigen::Vector2d(0.2, 0.3)).norm(), 0, 2e-3);
+  auto quasistatic = Make<Simulator>("quasistatic");
+  const PlanEvaluation q = EvaluatePlan(PlanPipeline{*env, *aula, *quasistatic, task}, plan, scene, 1e10);
+  EXPECT_EQ(q.error, "action 1 ('place_sr'), motion 1 of 3: the simulator returned failed (this simulator does not "
+                     "simulate grasps (body 'block5' is held by 'panda_tcp'))");
+  auto wall = Make<Environment>("push_wall");
+  const PlanEvaluation w = EvaluatePlan(PlanPipeline{*wall, *aula, *kinematic, task},
+                                        {{"pick", {std::string("big_red_block"), none}}, {"place_sr", {0.2, 0.3, none, none, none}}},
+                                        wall->InitialScene(), 1e10);
+  EXPECT_NE(w.error.find("action 1 ('place_sr'), motion 1 of 3: cannot grasp 'big_red_block' along its y axis: it is 0.2 m"),
+            std::string::npos) << w.error;
+  EXPECT_GE(w.cost.total, 1000) << "infeasible: the task's penalty";
 }
 
 // Largest depth of one box's corners inside another (0 when apart).

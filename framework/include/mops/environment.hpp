@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,13 @@ enum class SegmentStart {
   kPlanned,    ///< the planned end of the previous segment (open loop)
 };
 
+/// A body the robot holds during a segment (see Body::held_by, Body::carried).
+struct Grasp {
+  std::string body;     ///< a scene body
+  std::string link;     ///< a robot link
+  bool carried = false; ///< false: only the robot's contacts with it are off (reaching for it, letting go)
+};
+
 /// A part of a compiled plan: the trajectory problem of (part of) one action. The host sets the
 /// problem's start (TrajectoryProblem::set_q_start) before solving it, then simulates the solution
 /// from the state the previous segment left, so solving and simulating interleave.
@@ -38,6 +46,12 @@ struct Segment {
   int action = 0;  ///< index of the plan action it carries out
   TrajectoryProblem problem;
   SegmentStart start = SegmentStart::kSimulated;
+  /// When set, the host builds `problem` with it from the world as the earlier segments left it (its
+  /// q and body poses), just before solving: for motions towards bodies that earlier actions may
+  /// have moved (a grasp). A UsageError it throws makes the action infeasible, its message the reason.
+  std::function<TrajectoryProblem(const Scene& world)> problem_at;
+  /// Bodies held during this segment's simulation; every other body is free.
+  std::vector<Grasp> grasps;
 };
 
 /// Result of compiling a plan: its segments and what the simulator must report, or a precise

@@ -30,7 +30,7 @@
 namespace mops {
 
 /// Bumped whenever an interface, PluginInfo or a value type crossing the plugin boundary changes.
-inline constexpr std::uint32_t kPluginApiVersion = 5;
+inline constexpr std::uint32_t kPluginApiVersion = 6;
 /// "MOPS" in ASCII: tells a mops plugin header from random memory.
 inline constexpr std::uint32_t kPluginMagic = 0x4D4F5053u;
 

@@ -27,6 +27,13 @@ struct Body {
   double mass = 0;                                  ///< 0: static
   double friction = 0.5;
   Eigen::Vector3d color = Eigen::Vector3d(0.7, 0.7, 0.7);  ///< RGB in [0, 1]
+  /// A grasp (set by the host for one segment, see Segment::grasps): the robot link holding the
+  /// body ("" when none). Contacts between the robot and a held body are not simulated (an open
+  /// gripper straddles it); a simulator that cannot honour grasps refuses the scene.
+  std::string held_by;
+  /// With held_by: the body moves rigidly with that link, at the pose relative to it that it had at
+  /// the start of the simulation (a grasp by attachment, a weld).
+  bool carried = false;
 };
 
 /// A pinhole camera (OpenCV convention: x right, y down, looking along +z).

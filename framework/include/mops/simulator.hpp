@@ -96,6 +96,9 @@ class Simulator : public PluginObject {
   /// Simulates `trajectory` from the state of `scene` (its q and body poses).
   Rollout Simulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
                    const StopCondition& stop = {}) const;
+  /// Whether the simulator honours Body::held_by and Body::carried. The base fails the simulation of
+  /// a scene with a held body (status kFailed, naming it) for a simulator that does not.
+  virtual bool SupportsGrasps() const { return false; }
 
  protected:
   virtual void DoSimulate(const Scene& scene, const Trajectory& trajectory, const Observation& observe,
