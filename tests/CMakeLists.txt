@@ -114,6 +114,16 @@ add_test(NAME Browser.RunAndReportPages
                  --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
 set_tests_properties(Browser.RunAndReportPages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 
+# The LLM ablation sweep (Table 1) against a local OpenAI-compatible server answering per model
+# from recorded replies. Not in a sanitizer build (40 runs; the openai plugin's parsing is fuzzed
+# and unit-tested there).
+if(NOT MOPS_SANITIZE)
+  add_test(NAME LlmAblation.SweepOverModelsOfALocalServer
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/llm_ablation_test.py --mops $<TARGET_FILE:mops>
+                   --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(LlmAblation.SweepOverModelsOfALocalServer PROPERTIES TIMEOUT 600 LABELS cli)
+endif()
+
 # The Python module and the python task plugin (tests/python, Debian's python3-pytest). Not in a
 # sanitizer build: Debian's Python is not instrumented.
 if(NOT MOPS_SANITIZE)

@@ -1,6 +1,8 @@
 # Replies of the replay LLM for configs/experiments/push_wall.yaml (method mops), written for mops.
 # The first reply pushes the block straight at the target, through the wall's end; the feedback (the
-# block stopped at the wall) leads to the second reply, which goes around the wall in two pushes.
+# block stopped at the wall) leads to the second reply, which goes around the wall in two pushes; the
+# third reacts to the cost terms (the gripper term stays high while the hand is behind the block's
+# long side) with a last short push across its short side.
 replies:
   - |
     One straight push from behind the block to the target; the optimiser tunes both ends.
@@ -39,7 +41,10 @@ replies:
         return {"via_y": 0.1, "offsets": [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]}
     ```
   - |
-    The plan keeps its two pushes; the optimiser continues from them.
+    The block reaches the target, but the gripper term stays high: pushing along x, the hand ends
+    behind the block's 0.2 m side, at least 11 cm from its centre. A last short push across the
+    block's 0.1 m side, towards the target's y, leaves the hand about 6 cm from the centre and
+    corrects the block's y.
     ```python
     def gen_plan(state, via_y, offsets):
         block = state.getFrame("big_red_block")
@@ -48,11 +53,13 @@ replies:
         half_x, half_y = block.size[1] / 2, block.size[0] / 2
         # 1) push it towards the robot until it is past the wall's near end,
         first = [block.x_pos, block.y_pos + half_y + 0.07, block.x_pos, via_y + half_y + 0.015]
-        # 2) then along x, below the wall, onto the target.
+        # 2) then along x, below the wall, onto the target's x,
         second = [block.x_pos - half_x - 0.07, via_y, target.x_pos - half_x - 0.015, via_y]
+        # 3) and a short push from the robot's side onto the target's y.
+        third = [target.x_pos, via_y - half_y - 0.07, target.x_pos, target.y_pos - half_y - 0.015]
         return [Action("push_motion", [p + o for p, o in zip(push, offset)])
-                for push, offset in zip([first, second], offsets)]
+                for push, offset in zip([first, second, third], offsets)]
 
     def gen_initial_guess(initial):
-        return {"via_y": 0.1, "offsets": [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]}
+        return {"via_y": 0.1, "offsets": [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]}
     ```

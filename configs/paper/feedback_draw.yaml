@@ -1,19 +1,35 @@
 # The paper's feedback ablation (Fig. 6) on the three drawing tasks: MOPS with 0, 1 or 2 rounds of
-# LLM feedback (1, 2 or 3 prompts), 5 seeds, 1000 evaluations per attempt, the replayed programs
-# of each task. `mops report` gives the best cost and normalised performance per round count.
+# LLM feedback (1, 2 or 3 prompts), 5 seeds, 1000 evaluations per attempt. Each seed of a task replays
+# its own transcript of a pool (assets/transcripts/pool/draw_<task>_<seed>.yaml), so that the rounds
+# show the spread the paper discusses: seed 1's first program is right, seed 2's has the task's
+# recorded flaw (assets/transcripts/draw_<task>_mops.yaml), seed 3's raises, seed 4 needs two rounds
+# (no code, then the flaw, then the fix), seed 5's starts off the board. `mops report` gives the
+# best cost and normalised performance per round count.
 #
 #   mops sweep configs/paper/feedback_draw.yaml --jobs 2
 #   mops report sweeps/feedback_draw
-description: MOPS with 0, 1 and 2 feedback rounds on drawing (5 seeds)
+description: MOPS with 0, 1 and 2 feedback rounds on drawing (5 seeds, one pooled transcript each)
 base: ../experiments/draw_star.yaml
-seeds: [1, 2, 3, 4, 5]
 overrides:
   method.options.budget: 1000
 groups:
-  task:
-    - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
-    - {task.plugin: pentagon, llm.options.transcript: ../../assets/transcripts/draw_pentagon_mops.yaml}
-    - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
+  # A task and a seed with that seed's transcript of the pool.
+  run:
+    - {task.plugin: star, seed: 1, llm.options.transcript: ../../assets/transcripts/pool/draw_star_1.yaml}
+    - {task.plugin: star, seed: 2, llm.options.transcript: ../../assets/transcripts/pool/draw_star_2.yaml}
+    - {task.plugin: star, seed: 3, llm.options.transcript: ../../assets/transcripts/pool/draw_star_3.yaml}
+    - {task.plugin: star, seed: 4, llm.options.transcript: ../../assets/transcripts/pool/draw_star_4.yaml}
+    - {task.plugin: star, seed: 5, llm.options.transcript: ../../assets/transcripts/pool/draw_star_5.yaml}
+    - {task.plugin: pentagon, seed: 1, llm.options.transcript: ../../assets/transcripts/pool/draw_pentagon_1.yaml}
+    - {task.plugin: pentagon, seed: 2, llm.options.transcript: ../../assets/transcripts/pool/draw_pentagon_2.yaml}
+    - {task.plugin: pentagon, seed: 3, llm.options.transcript: ../../assets/transcripts/pool/draw_pentagon_3.yaml}
+    - {task.plugin: pentagon, seed: 4, llm.options.transcript: ../../assets/transcripts/pool/draw_pentagon_4.yaml}
+    - {task.plugin: pentagon, seed: 5, llm.options.transcript: ../../assets/transcripts/pool/draw_pentagon_5.yaml}
+    - {task.plugin: hash, seed: 1, llm.options.transcript: ../../assets/transcripts/pool/draw_hash_1.yaml}
+    - {task.plugin: hash, seed: 2, llm.options.transcript: ../../assets/transcripts/pool/draw_hash_2.yaml}
+    - {task.plugin: hash, seed: 3, llm.options.transcript: ../../assets/transcripts/pool/draw_hash_3.yaml}
+    - {task.plugin: hash, seed: 4, llm.options.transcript: ../../assets/transcripts/pool/draw_hash_4.yaml}
+    - {task.plugin: hash, seed: 5, llm.options.transcript: ../../assets/transcripts/pool/draw_hash_5.yaml}
 axes:
   method.options.max_feedbacks: [0, 1, 2]
 # What the report's tables and figures call each compared setting.

@@ -238,7 +238,8 @@ class PushEnvironment final : public Environment {
       if (b.name == *name) found = &b;
     }
     if (found == nullptr || found->mass <= 0 || found->shape == Body::Shape::kPlane) {
-      *error = which + ": '" + *name + "' is not a body that can be picked; bodies: " + movable;
+      const std::string shown = name->size() > 64 ? name->substr(0, 64) + "..." : *name;  // a program's string
+      *error = which + ": '" + shown + "' is not a body that can be picked; bodies: " + movable;
       return false;
     }
     const ActionParam none;

@@ -102,6 +102,8 @@ struct Group {
   std::vector<std::vector<double>> curves;  // best so far per run
   std::set<double> max_errors;
   int successes = 0, runs = 0;
+  int programs_ran = 0;  // runs whose first program gave plans (the paper's Table 1 measure)
+  int with_programs = 0;  // runs that record attempts (a bbo run has no program)
 };
 
 // What the figures and tables call a compared setting: the sweep's `legends:` entry, else the
@@ -481,6 +483,18 @@ int RunReport(const std::string& sweep_dir) {
     }
     ++g.runs;
     if (r.value("success", false)) ++g.successes;
+    // The first reply's program followed the instructions well enough to run: it loaded, gave its
+    // parameters and, at least once, a plan (whether the plan was feasible or not).
+    if (r.contains("per_attempt") && r["per_attempt"].is_array() && !r["per_attempt"].empty() &&
+        r["per_attempt"][0].is_object()) {
+      const json& first = r["per_attempt"][0];
+      ++g.with_programs;
+      const double evaluations = first.contains("evaluations") && first["evaluations"].is_number() ? first["evaluations"].get<double>() : 0;
+      const double program_failures = first.contains("program_failures") && first["program_failures"].is_number()
+                                          ? first["program_failures"].get<double>()
+                                          : 0;
+      if (first.value("status", "") == "ok" && program_failures < evaluations) ++g.programs_ran;
+    }
     if (r.contains("best_cost") && r["best_cost"].is_number())
       g.costs.push_back(r["best_cost"].get<double>());
     if (r.contains("normalised_performance") && r["normalised_performance"].is_number()) {
@@ -494,12 +508,13 @@ int RunReport(const std::string& sweep_dir) {
   }
 
   std::ostringstream md, csv;
-  md << "| runs of | n | success | best cost (mean ± 1.96 std) | normalised performance (mean ± 1.96 std) | "
-        "evaluations | wall s |\n|---|---|---|---|---|---|---|\n";
+  md << "| runs of | n | success | first program ran | best cost (mean ± 1.96 std) | normalised performance (mean ± "
+        "1.96 std) | evaluations | wall s |\n|---|---|---|---|---|---|---|---|\n";
   csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
-         "evaluations_mean,wall_mean,legend\n";
+         "evaluations_mean,wall_mean,legend,first_program_ran_rate\n";
   std::ostringstream table;  // the same table for report.html, sortable
   table << "<table class=\"sortable\" id=\"summary\"><thead><tr><th>runs of</th><th>n</th><th>success</th>"
+           "<th>first program ran</th>"
            "<th>best cost (mean)</th><th>± 1.96 std</th><th>normalised performance (mean)</th><th>± 1.96 std</th>"
            "<th>evaluations</th><th>wall s</th></tr></thead><tbody>";
   std::set<double> all_max_errors;
@@ -511,16 +526,20 @@ int RunReport(const std::string& sweep_dir) {
     all_max_errors.insert(g.max_errors.begin(), g.max_errors.end());
     const std::string max_error = g.max_errors.size() == 1 ? Fmt(*g.max_errors.begin()) : "";
     const std::string shown = g_legends.count(g.series) ? key + " — " + g_legends[g.series] : key;
-    md << "| " << shown << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << Fmt(c.mean)
+    const std::string ran = g.with_programs > 0 ? std::to_string(g.programs_ran) + "/" + std::to_string(g.with_programs) : "–";
+    const double ran_rate = g.with_programs > 0 ? static_cast<double>(g.programs_ran) / g.with_programs : NAN;
+    md << "| " << shown << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << ran << " | " << Fmt(c.mean)
        << " ± " << Fmt(1.96 * c.std) << " | "
        << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | " << Fmt(e.mean) << " | "
        << Fmt(w.mean) << " |\n";
     csv << '"' << key << "\",\"" << g.task << "\",\"" << g.series << "\"," << g.runs << ","
         << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
         << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
-        << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "," << CsvField(Legend(g.series)) << "\n";
+        << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "," << CsvField(Legend(g.series)) << ","
+        << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "\n";
     table << "<tr><td>" << html::Escape(shown) << "</td>" << Cell(g.runs) << "<td data-v=\""
-          << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td>"
+          << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td><td data-v=\""
+          << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "\">" << html::Escape(ran) << "</td>"
           << Cell(c.mean) << Cell(1.96 * c.std) << Cell(has_performance ? p.mean : NAN)
           << Cell(has_performance ? 1.96 * p.std : NAN) << Cell(e.mean) << Cell(w.mean) << "</tr>";
   }

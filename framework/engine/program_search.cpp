@@ -246,6 +246,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       Evaluation e;
       if (plan.error) {
         e.ok = false;
+        e.program_failed = true;
         e.error = std::string(ToString(plan.error.kind)) + ": " + plan.error.message;
       } else {
         e = ToEvaluation(EvaluatePlan(through, plan.actions, scene, run.penalty, stop, warm));
@@ -321,6 +322,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         attempt.solve_s += r.solve_s;
         attempt.simulate_s += r.simulate_s;
         attempt.cost_s += r.cost_s;
+        if (r.program_failed) ++attempt.program_failures;
         if (!r.ok || !r.error.empty()) {
           ++attempt.failures;
           ++attempt.failure_kinds[r.error.substr(0, 120)];
@@ -431,7 +433,8 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
   }
   json per_attempt = json::array();
   for (const AttemptSummary& at : attempts) {
-    json o = {{"attempt", at.number}, {"status", at.status}, {"evaluations", at.evaluations}, {"failures", at.failures}};
+    json o = {{"attempt", at.number}, {"status", at.status}, {"evaluations", at.evaluations}, {"failures", at.failures},
+              {"program_failures", at.program_failures}};
     o["best_cost"] = std::isfinite(at.best_cost) ? json(at.best_cost) : json(nullptr);
     if (!at.error.empty()) o["error"] = at.error;
     o["stop_reasons"] = at.stop_reasons;

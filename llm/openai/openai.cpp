@@ -23,6 +23,7 @@ using json = nlohmann::json;
 
 struct OpenAiOptions {
   std::string base_url = "https://api.openai.com/v1";
+  std::string base_url_env;
   std::string model = "gpt-4o-mini";
   double temperature = 0.0;
   std::optional<std::int64_t> seed;
@@ -38,6 +39,8 @@ struct OpenAiOptions {
 
   static void Declare(OptionsDeclaration<OpenAiOptions>& d) {
     d.Add("base_url", &OpenAiOptions::base_url, "Server root; requests go to <base_url>/chat/completions.");
+    d.Add("base_url_env", &OpenAiOptions::base_url_env,
+          "Environment variable that, when set and not empty, replaces base_url (e.g. MOPS_LLM_BASE_URL; \"\": none).");
     d.Add("model", &OpenAiOptions::model, "Model name (the paper: gpt-4o-mini-2024-07-18).");
     d.Add("temperature", &OpenAiOptions::temperature, "Sampling temperature.").InRange(0, 2);
     d.Add("seed", &OpenAiOptions::seed, "Sampling seed sent to the server (null: none).");
@@ -96,6 +99,10 @@ class OpenAi final : public LlmBackend {
   explicit OpenAi(const OpenAiOptions& options) : options_(options) {
     static std::once_flag once;
     std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+    if (!options_.base_url_env.empty()) {
+      const char* url = std::getenv(options_.base_url_env.c_str());
+      if (url != nullptr && *url != '\0') options_.base_url = url;
+    }
     while (!options_.base_url.empty() && options_.base_url.back() == '/') options_.base_url.pop_back();
   }
 

@@ -12,6 +12,9 @@
 // effector. A contact with a static body uses the static body's friction; between two moving
 // bodies the larger friction wins (MuJoCo's rule).
 //
+// A body the robot holds (Body::held_by) does not touch the robot; a carried one is driven with
+// the holding link (a grasp by attachment).
+//
 // After the trajectory the reference is held until every moving body is at rest (or `settle_time`
 // has passed), then the final poses are read. Bodies the end effector cannot reach during a
 // trajectory (its swept volume, grown transitively by how far a touched body could be carried)

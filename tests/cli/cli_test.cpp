@@ -129,7 +129,7 @@ TEST_F(Cli, ValidateRejectsEachKindOfBadConfigNamingThePlace) {
 
 // A config that is missing or a directory is a configuration error (exit 2) naming the path.
 TEST_F(Cli, AMissingOrDirectoryConfigExitsTwoNamingIt) {
-  for (const std::string& command : {"validate", "run", "sweep"}) {
+  for (const std::string command : {"validate", "run", "sweep"}) {
     auto r = testing::RunCli({command, (dir_.path() / "nope.yaml").string()});
     EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
     EXPECT_TRUE(Has(r.err, "nope.yaml: no such file")) << r.err;
@@ -283,7 +283,7 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
   const auto r = testing::RunCli({"report", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;  // run_2 is missing
   // mean 0.7, std 0.1414 -> 1.96 std = 0.2772
-  EXPECT_NE(r.out.find("| optimizer=cmaes | 2 | 1/2 | 1.25 ± 2.079 | 0.7 ± 0.2772 | 20 | 2 |"), std::string::npos)
+  EXPECT_NE(r.out.find("| optimizer=cmaes | 2 | 1/2 | – | 1.25 ± 2.079 | 0.7 ± 0.2772 | 20 | 2 |"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("max error (defined by each task plugin, MaxError()): 100."), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("- run_2 (optimizer=cmaes,seed=3)"), std::string::npos) << r.out;
@@ -334,7 +334,7 @@ TEST(CliSweep, LegendsNameSettingsAndRawCostsHaveAFigure) {
   EXPECT_NE(ReadFile(fig / "performance.gp").find("title \"MOPS (CMA-ES)\", 'performance.dat' using 4:5 title \"CaP\""),
             std::string::npos)
       << ReadFile(fig / "performance.gp");
-  EXPECT_NE(ReadFile(dir.path() / "report.csv").find(",CaP\n"), std::string::npos);
+  EXPECT_NE(ReadFile(dir.path() / "report.csv").find(",CaP,"), std::string::npos);
   EXPECT_NE(ReadFile(dir.path() / "report.html").find("task=star,method=cap — CaP"), std::string::npos);
 }
 

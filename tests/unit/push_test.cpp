@@ -77,6 +77,23 @@ TEST(PushCosts, WallCostByHandAndTheReferencesMisplacedFour) {
   EXPECT_NEAR(push::WallCost(s, /*reference_compat=*/true).total, 3.4207539966829454, 1e-12);
 }
 
+TEST(PushCosts, EachTasksScaleIsItsSceneUntouched) {
+  // MaxError (the normalised performance's scale) is what an empty plan scores: the scene as it was.
+  for (const auto& [task_name, env_name] : {std::pair<std::string, std::string>{"push_circle", "push"},
+                                            {"push_line", "push"}, {"push_wall", "push_wall"}}) {
+    auto task = Make<Task>(task_name);
+    auto env = Make<Environment>(env_name);
+    auto aula = Make<TrajectorySolver>("aula");
+    auto sim = Make<Simulator>("kinematic");
+    const PlanEvaluation e = EvaluatePlan(PlanPipeline{*env, *aula, *sim, *task}, {}, env->InitialScene(), 1e10);
+    EXPECT_EQ(task->MaxError(), e.cost.total) << task_name;
+    EXPECT_EQ(NormalisedPerformance(e.cost.total, task->MaxError()), 0) << task_name;
+    EXPECT_GT(NormalisedPerformance(task->SuccessTarget(), task->MaxError()), 0.8) << task_name;
+  }
+  EXPECT_NEAR(Make<Task>("push_circle")->MaxError(), 39.453637993690734, 1e-9);
+  EXPECT_NEAR(Make<Task>("push_line")->MaxError(), 278.8415289432796, 1e-9);
+}
+
 TEST(PushScene, TheStateTextIsTheReferencesFacts) {
   const push::PushScene blocks = push::BuildScene(push::SceneKind::kBlocks, /*reference_compat=*/true);
   const std::string text = push::StateText(push::ProgramFrames(blocks.frames, blocks.scene.bodies()));

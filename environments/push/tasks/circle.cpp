@@ -24,7 +24,9 @@ struct CircleOptions {
 
 class CircleTask final : public OutcomeTask {
  public:
-  explicit CircleTask(const CircleOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {}
+  explicit CircleTask(const CircleOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {
+    SetMaxError(UntouchedCost(SceneKind::kBlocks));  // the figures' scale: untouched = 0
+  }
   std::string Goal() const override {
     return "Push the blocks so that they form a circle of radius 0.2 m, evenly spaced around its centre.";
   }

@@ -25,7 +25,9 @@ struct LineOptions {
 
 class LineTask final : public OutcomeTask {
  public:
-  explicit LineTask(const LineOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {}
+  explicit LineTask(const LineOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {
+    SetMaxError(UntouchedCost(SceneKind::kBlocks));  // the figures' scale: untouched = 0
+  }
   std::string Goal() const override { return "Push the blocks so that they form a straight line, evenly spaced."; }
   double SuccessTarget() const override { return o_.target; }
 

@@ -28,7 +28,9 @@ struct WallOptions {
 
 class WallTask final : public OutcomeTask {
  public:
-  explicit WallTask(const WallOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {}
+  explicit WallTask(const WallOptions& o) : OutcomeTask(o.infeasibility_penalty), o_(o) {
+    SetMaxError(UntouchedCost(SceneKind::kWall));  // the figures' scale: untouched = 0
+  }
   std::string Goal() const override {
     return "Push the red block (big_red_block) around the wall to the target pose (target_pose).";
   }

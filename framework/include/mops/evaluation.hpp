@@ -27,6 +27,7 @@ struct Evaluation {
   bool ok = true;          ///< false: the objective failed (exception, NaN, program error)
   std::string error;       ///< why it failed, or why the plan could not be scored normally
   double seconds = 0;      ///< wall time of the whole evaluation
+  bool program_failed = false;  ///< the LLM's program gave no plan (it raised, returned garbage, hit a limit)
 
   std::vector<std::pair<std::string, double>> terms;  ///< the task's cost terms
   std::string note;                                   ///< the task's note (an early-exit constant)

@@ -82,6 +82,7 @@ struct AttemptSummary {
   std::string error;
   std::int64_t evaluations = 0;
   std::int64_t failures = 0;
+  std::int64_t program_failures = 0;  ///< evaluations whose plan the program could not give
   std::vector<double> costs;         ///< per evaluation, in order
   std::map<std::string, int> failure_kinds;  ///< message (first 120 characters) -> count
   std::vector<std::string> stop_reasons;

@@ -1,4 +1,5 @@
 #include "mops/push/outcome.hpp"
+#include "mops/push/scene.hpp"
 #include "mops/push/task.hpp"
 
 #include <cmath>
@@ -59,6 +60,19 @@ const PushOutcome& OutcomeTask::Pushed(const Outcome& outcome) {
   const auto* pushed = dynamic_cast<const PushOutcome*>(&outcome);
   if (pushed == nullptr) throw Error("a pushing task was given the outcome of another environment");
   return *pushed;
+}
+
+double OutcomeTask::UntouchedCost(SceneKind kind) const {
+  const PushScene built = BuildScene(kind, /*reference_compat=*/false);
+  PushOutcome untouched;
+  for (const Body& b : built.scene.bodies()) {
+    untouched.bodies.push_back(BodyState{b.name, b.pose, b.size, b.color, b.mass > 0 && b.shape != Body::Shape::kPlane});
+  }
+  for (const Body& m : built.markers) untouched.markers.push_back(BodyState{m.name, m.pose, m.size, m.color, false});
+  untouched.gripper = built.scene.WorldPose(kGripper).p;
+  CostReport report;
+  ScoreOutcome(untouched, &report);
+  return report.total;
 }
 
 void OutcomeTask::DoCost(const Outcome& outcome, CostReport* report) const {
