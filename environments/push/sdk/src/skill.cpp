@@ -66,6 +66,42 @@ Eigen::VectorXd PoseIk(const RobotModel& robot, const Pose& base, int tcp, const
   return q;
 }
 
+// What every motion of the domain costs and keeps within: smooth (acceleration and velocity
+// costs), the joint limits, joint speeds within `velocity_fraction` of the robot's (so that the
+// servoed arm can follow the plan).
+void AddSmoothAndLimits(TrajectoryProblem& p, const RobotModel& robot, const PushSkillOptions& o) {
+  const int last = p.steps() - 1;
+  p.AddCost("smooth", features::Acceleration(p.dofs()), 0, last, o.smooth_weight);
+  p.AddCost("velocity", features::Velocity(p.dofs()), 0, last, o.velocity_weight);
+  p.AddIneq("limits", features::JointLimits(robot.LowerLimits(), robot.UpperLimits()), 0, last);
+  if (o.velocity_fraction > 0) {
+    Eigen::VectorXd vmax(p.dofs());
+    for (int k = 0; k < p.dofs(); ++k) vmax[k] = o.velocity_fraction * robot.DofJoint(k).max_velocity;
+    p.AddIneq("max_velocity", features::Velocity(p.dofs()), 0, last, 1.0, vmax);
+    p.AddIneq("min_velocity", features::Velocity(p.dofs()), 0, last, -1.0, -vmax);
+  }
+}
+
+// The fingertips above the table by table_clearance (`height`: their height above the table top),
+// and every collision shape of the hand and fingers clear of the static obstacles (the wall).
+void AddClearances(TrajectoryProblem& p, std::shared_ptr<const RobotModel> robot, const Pose& base,
+                   const std::shared_ptr<Feature>& height, const std::vector<Body>& obstacles, const PushSkillOptions& o) {
+  const int last = p.steps() - 1;
+  const int hand = robot->LinkIndex("panda_hand");
+  p.AddIneq("table_clearance", height, 0, last, -1.0, Eigen::VectorXd::Constant(1, o.table_clearance));
+  for (const Body& obstacle : obstacles) {
+    for (int link = 0; link < static_cast<int>(robot->links().size()); ++link) {
+      const std::string& name = robot->links()[link].name;
+      if (link != hand && name.find("finger") == std::string::npos) continue;
+      for (std::size_t s = 0; s < robot->links()[link].collisions.size(); ++s) {
+        if (robot->links()[link].collisions[s].type == CollisionShape::Type::kBox) continue;
+        p.AddIneq(obstacle.name + "_clearance", features::ShapeBodyDistance(robot, base, link, static_cast<int>(s), obstacle),
+                  0, last, -1.0, Eigen::VectorXd::Constant(1, o.obstacle_clearance));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2d& end,
@@ -77,23 +113,13 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
   const int steps = o.approach_steps + o.push_steps;
   TrajectoryProblem p(robot, base, q_start, steps, o.dt);
   const int tcp = robot->LinkIndex(kGripper);
-  const int hand = robot->LinkIndex("panda_hand");
   const auto tip = features::Position(robot, base, tcp, Eigen::Vector3d::Zero());
   const auto height = features::PointPlaneDistance(robot, base, tcp, Eigen::Vector3d::Zero(),
                                                    Eigen::Vector3d(0, 0, kTableTop), Eigen::Vector3d::UnitZ());
   const Eigen::Vector3d S(start.x(), start.y(), kTableTop + o.push_height);
   const Eigen::Vector3d E(end.x(), end.y(), kTableTop + o.push_height);
   const Eigen::Vector3d delta = (E - S).normalized();
-  p.AddCost("smooth", features::Acceleration(p.dofs()), 0, steps - 1, o.smooth_weight);
-  p.AddCost("velocity", features::Velocity(p.dofs()), 0, steps - 1, o.velocity_weight);
-  p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, steps - 1);
-  // Joint speeds within the robot's limits, so that the servoed arm can follow the plan.
-  Eigen::VectorXd vmax(p.dofs());
-  for (int k = 0; k < p.dofs(); ++k) vmax[k] = o.velocity_fraction * robot->DofJoint(k).max_velocity;
-  if (o.velocity_fraction > 0) {
-    p.AddIneq("max_velocity", features::Velocity(p.dofs()), 0, steps - 1, 1.0, vmax);
-    p.AddIneq("min_velocity", features::Velocity(p.dofs()), 0, steps - 1, -1.0, -vmax);
-  }
+  AddSmoothAndLimits(p, *robot, o);
   p.AddCost("down", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()), 0,
             steps - 1, o.down_weight, Eigen::VectorXd::Ones(1));
   // The hand faces the push: its finger axis (y, along which the palm is widest) across the push,
@@ -110,20 +136,7 @@ TrajectoryProblem CompilePush(const Eigen::Vector2d& start, const Eigen::Vector2
     p.AddCost("broadside", features::AxisAlignment(robot, base, tcp, Eigen::Vector3d::UnitY(), delta), descend,
               steps - 1, o.broadside_weight);
   }
-  p.AddIneq("table_clearance", height, 0, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.table_clearance));
-  // Static obstacles (the wall): every collision shape of the hand and fingers keeps clear.
-  for (const Body& obstacle : obstacles) {
-    for (int link = 0; link < static_cast<int>(robot->links().size()); ++link) {
-      const std::string& name = robot->links()[link].name;
-      const bool hand_part = link == hand || name.find("finger") != std::string::npos;
-      if (!hand_part) continue;
-      for (std::size_t s = 0; s < robot->links()[link].collisions.size(); ++s) {
-        if (robot->links()[link].collisions[s].type == CollisionShape::Type::kBox) continue;
-        p.AddIneq(obstacle.name + "_clearance", features::ShapeBodyDistance(robot, base, link, static_cast<int>(s), obstacle), 0,
-                  steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.obstacle_clearance));
-      }
-    }
-  }
+  AddClearances(p, robot, base, height, obstacles, o);
   if (o.approach == Approach::kLifted) {
     // Up over the blocks until the last quarter of the approach, then straight down onto S.
     const int descend_first = static_cast<int>(std::lround(0.75 * spp));
@@ -238,31 +251,11 @@ TrajectoryProblem CompileGraspMotion(GraspMotion kind, const Pose& goal, double 
                                                   : std::max(4, o.approach_steps / 2);
   TrajectoryProblem p(robot, base, q_start, steps, o.dt);
   const int tcp = robot->LinkIndex(kGripper);
-  const int hand = robot->LinkIndex("panda_hand");
   const auto tip = features::Position(robot, base, tcp, Eigen::Vector3d::Zero());
   const auto height = features::PointPlaneDistance(robot, base, tcp, Eigen::Vector3d::Zero(),
                                                    Eigen::Vector3d(0, 0, kTableTop), Eigen::Vector3d::UnitZ());
-  p.AddCost("smooth", features::Acceleration(p.dofs()), 0, steps - 1, o.smooth_weight);
-  p.AddCost("velocity", features::Velocity(p.dofs()), 0, steps - 1, o.velocity_weight);
-  p.AddIneq("limits", features::JointLimits(robot->LowerLimits(), robot->UpperLimits()), 0, steps - 1);
-  if (o.velocity_fraction > 0) {
-    Eigen::VectorXd vmax(p.dofs());
-    for (int k = 0; k < p.dofs(); ++k) vmax[k] = o.velocity_fraction * robot->DofJoint(k).max_velocity;
-    p.AddIneq("max_velocity", features::Velocity(p.dofs()), 0, steps - 1, 1.0, vmax);
-    p.AddIneq("min_velocity", features::Velocity(p.dofs()), 0, steps - 1, -1.0, -vmax);
-  }
-  p.AddIneq("table_clearance", height, 0, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.table_clearance));
-  for (const Body& obstacle : obstacles) {
-    for (int link = 0; link < static_cast<int>(robot->links().size()); ++link) {
-      const std::string& name = robot->links()[link].name;
-      if (link != hand && name.find("finger") == std::string::npos) continue;
-      for (std::size_t s = 0; s < robot->links()[link].collisions.size(); ++s) {
-        if (robot->links()[link].collisions[s].type == CollisionShape::Type::kBox) continue;
-        p.AddIneq(obstacle.name + "_clearance", features::ShapeBodyDistance(robot, base, link, static_cast<int>(s), obstacle),
-                  0, steps - 1, -1.0, Eigen::VectorXd::Constant(1, o.obstacle_clearance));
-      }
-    }
-  }
+  AddSmoothAndLimits(p, *robot, o);
+  AddClearances(p, robot, base, height, obstacles, o);
   if (kind != GraspMotion::kRelease) {
     // Up over the blocks, then down onto the goal from straight above it, the hand turned as there.
     const int descend_first = static_cast<int>(std::lround(0.75 * steps));
