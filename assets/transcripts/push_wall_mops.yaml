@@ -2,7 +2,7 @@
 # The first reply pushes the block straight at the target, through the wall's end; the feedback (the
 # block stopped at the wall) leads to the second reply, which goes around the wall in two pushes; the
 # third reacts to the cost terms (the gripper term stays high while the hand is behind the block's
-# long side) with a last short push across its short side.
+# end) with a last short push across the block, against its long side.
 replies:
   - |
     One straight push from behind the block to the target; the optimiser tunes both ends.
@@ -41,10 +41,10 @@ replies:
         return {"via_y": 0.1, "offsets": [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]}
     ```
   - |
-    The block reaches the target, but the gripper term stays high: pushing along x, the hand ends
-    behind the block's 0.2 m side, at least 11 cm from its centre. A last short push across the
-    block's 0.1 m side, towards the target's y, leaves the hand about 6 cm from the centre and
-    corrects the block's y.
+    The block comes close to the target, but the gripper term stays high: pushing along x, the hand
+    ends behind the block's end, half its 0.2 m length and more from its centre. A last short push
+    across the block, against its long side and towards the target's y, leaves the hand about 6 cm
+    from the centre and corrects the block's y.
     ```python
     def gen_plan(state, via_y, offsets):
         block = state.getFrame("big_red_block")
