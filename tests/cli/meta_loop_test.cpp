@@ -238,13 +238,17 @@ TEST_F(MetaLoop, ATimeLimitOrASignalStopsTheRunWithItsRecord) {
   CopyPresets();
   dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
   const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 100000));
-  const auto limited = RunCli({"--quiet", "run", config.string(), "run.time_limit_s=1", "method.options.max_feedbacks=0",
+  // 3 s: time for the worker to start and a first batch even on a loaded machine (with 1 s a busy CI
+  // host once ran none), far below what 100000 evaluations need.
+  const auto limited = RunCli({"--quiet", "run", config.string(), "run.time_limit_s=3", "method.options.max_feedbacks=0",
                                "--out", (dir_.path() / "limited").string()});
   ASSERT_EQ(limited.exit_code, 0) << limited.err;
   const auto result = nlohmann::json::parse(ReadFile(dir_.path() / "limited/result.json"));
   EXPECT_LT(result["evaluations"].get<int>(), 100000);
   EXPECT_GT(result["evaluations"].get<int>(), 0);
-  EXPECT_EQ(result["per_attempt"][0]["stop_reasons"].back(), "stopped");
+  const auto& reasons = result["per_attempt"][0]["stop_reasons"];
+  ASSERT_TRUE(reasons.is_array() && !reasons.empty()) << result.dump();
+  EXPECT_EQ(reasons.back(), "stopped");
 
   const fs::path out = dir_.path() / "interrupted";
   const pid_t pid = fork();
