@@ -319,7 +319,7 @@ TEST(MujocoPush, PickAndPlaceCarriesABlockWhereTheProgramSays) {
   // Reached from above, welded to the fingertips during the carry, let go: block0 ends on the table
   // at (0, 0.35), upright, with the yaw's heading; block1 is put on block3 (a stack that stands);
   // the blocks nothing touched stay where they were.
-  const Scene& scene = Make<Environment>("push")->InitialScene();
+  const Scene scene = Make<Environment>("push")->InitialScene();  // a copy: the environment is a temporary
   const ActionParam none;
   const double b3x = scene.body("block3").pose.p.x(), b3y = scene.body("block3").pose.p.y();
   const Pushed p = Push(scene, {{"pick", {std::string("block0"), none}},
