@@ -238,10 +238,11 @@ TEST_F(MetaLoop, ATimeLimitOrASignalStopsTheRunWithItsRecord) {
   CopyPresets();
   dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
   const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 100000));
-  // 3 s: time for the worker to start and a first batch even on a loaded machine (with 1 s a busy CI
-  // host once ran none), far below what 100000 evaluations need.
-  const auto limited = RunCli({"--quiet", "run", config.string(), "run.time_limit_s=3", "method.options.max_feedbacks=0",
-                               "--out", (dir_.path() / "limited").string()});
+  // 2 s: time for the worker to start and a first batch even on a loaded machine (with 1 s a busy CI
+  // host once ran none), far below what 100000 evaluations need; the target does not stop the run
+  // (with 3 s a quiet host reached it first).
+  const auto limited = RunCli({"--quiet", "run", config.string(), "run.time_limit_s=2", "method.options.max_feedbacks=0",
+                               "method.options.stop_at_target=false", "--out", (dir_.path() / "limited").string()});
   ASSERT_EQ(limited.exit_code, 0) << limited.err;
   const auto result = nlohmann::json::parse(ReadFile(dir_.path() / "limited/result.json"));
   EXPECT_LT(result["evaluations"].get<int>(), 100000);
