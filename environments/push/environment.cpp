@@ -184,7 +184,7 @@ class PushEnvironment final : public Environment {
           return;
         }
         Placement place;
-        if (!ReadPlacement(a, which, held_axis, &place, &result->error)) return;
+        if (!ReadPlacement(a, which, &place, &result->error)) return;
         AddPlace(static_cast<int>(i), held, held_axis, place, scene, result);
         held.clear();
         continue;
@@ -263,7 +263,7 @@ class PushEnvironment final : public Environment {
 
   // place_sr [x, y, z, rotated, yaw]: numbers x, y; z a number or None (on the table); rotated a
   // bool or None (False); yaw a number or None (the body keeps its heading).
-  static bool ReadPlacement(const Action& a, const std::string& which, int axis, Placement* place, std::string* error) {
+  static bool ReadPlacement(const Action& a, const std::string& which, Placement* place, std::string* error) {
     if (a.params.size() != 5) {
       *error = which + " needs 5 parameters [x, y, z, rotated, yaw] (z, rotated and yaw may be None), got " +
                std::to_string(a.params.size());
@@ -296,7 +296,6 @@ class PushEnvironment final : public Environment {
       return false;
     }
     place->yaw = *yaw;
-    (void)axis;
     return true;
   }
 
@@ -309,13 +308,15 @@ class PushEnvironment final : public Environment {
     const Pose base = scene.base();
     const std::vector<Body> obstacles = obstacles_;
     const PushSkillOptions skill = skill_;
-    auto placeholder = [&] { return TrajectoryProblem(robot, base, scene.q(), 1, skill.dt); };
-    Segment reach{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
+    // Segment needs a problem; problem_at replaces this one-step problem at the start when the
+    // segment runs (the world it is built from exists only then).
+    auto unbuilt = [&] { return TrajectoryProblem(robot, base, scene.q(), 1, skill.dt); };
+    Segment reach{action, unbuilt(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
     reach.problem_at = [=](const Scene& world) {
       const Pose grasp = GraspPose(world.body(body), axis, world.WorldPose(kGripper).R.col(0));
       return CompileGraspMotion(GraspMotion::kReach, grasp, 0, robot, base, world.q(), obstacles, skill);
     };
-    Segment carry{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, true}}};
+    Segment carry{action, unbuilt(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, true}}};
     carry.problem_at = [=](const Scene& world) {
       const Body& b = world.body(body);
       const Pose hold = b.pose.Inverse() * world.WorldPose(kGripper);  // the fingertips in the body's frame
@@ -349,7 +350,7 @@ class PushEnvironment final : public Environment {
       const double extent = b.shape == Body::Shape::kBox ? b.size.norm() / 2 : b.radius;
       return CompileGraspMotion(GraspMotion::kCarry, goal, extent, robot, base, world.q(), obstacles, skill);
     };
-    Segment release{action, placeholder(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
+    Segment release{action, unbuilt(), SegmentStart::kSimulated, {}, {Grasp{body, kGripper, false}}};
     release.problem_at = [=](const Scene& world) {
       Pose back = world.WorldPose(kGripper);
       back.p -= 0.08 * back.R.col(2);
