@@ -32,15 +32,6 @@ struct OptimizerBench {
   std::vector<std::string> sets;  // extra optimizer options, key=value
 };
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 int RunOptimizerBench(const GlobalFlags& flags, const OptimizerBench& b) {
   std::vector<std::filesystem::path> dirs;
   for (const std::string& d : SearchPath(flags)) dirs.emplace_back(d);
@@ -177,6 +168,15 @@ int Guarded(const GlobalFlags& flags, F&& body) {
 }
 
 }  // namespace
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
 
 void AddBenchCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code) {
   CLI::App* bench = app.add_subcommand("bench", "Measure a plugin on its benchmark problems (prints JSON)");

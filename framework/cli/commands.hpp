@@ -27,6 +27,9 @@ int RunReport(const std::string& sweep_dir);
 /// Registers `mops program run`.
 void AddProgramCommand(CLI::App& app, const GlobalFlags& flags, int* exit_code);
 
+/// The q-quantile (0..1) of `v`, linear between order statistics; NaN for an empty `v`.
+double Quantile(std::vector<double> v, double q);
+
 /// The plugin search path: --plugin-path directories, then $MOPS_PLUGIN_PATH and the default.
 std::vector<std::string> SearchPath(const GlobalFlags& flags);
 

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "commands.hpp"
 #include "mops/error.hpp"
 #include "mops/experiment.hpp"
 #include "mops/html.hpp"
@@ -85,14 +86,6 @@ Stats MeanStd(const std::vector<double>& v) {
   // Equal values (a deterministic method over seeds) have no spread, not a rounding residue.
   if (std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) s.std = 0;
   return s;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 struct Group {
@@ -508,18 +501,20 @@ int RunReport(const std::string& sweep_dir) {
   }
 
   std::ostringstream md, csv;
-  md << "| runs of | n | success | first program ran | best cost (mean ± 1.96 std) | normalised performance (mean ± "
-        "1.96 std) | evaluations | wall s |\n|---|---|---|---|---|---|---|---|\n";
+  // The median best cost beside the mean: where some seeds fail, the mean is the penalty constants'.
+  md << "| runs of | n | success | first program ran | best cost (median) | best cost (mean ± 1.96 std) | normalised "
+        "performance (mean ± 1.96 std) | evaluations | wall s |\n|---|---|---|---|---|---|---|---|---|\n";
   csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
-         "evaluations_mean,wall_mean,legend,first_program_ran_rate\n";
+         "evaluations_mean,wall_mean,legend,first_program_ran_rate,cost_median\n";
   std::ostringstream table;  // the same table for report.html, sortable
   table << "<table class=\"sortable\" id=\"summary\"><thead><tr><th>runs of</th><th>n</th><th>success</th>"
            "<th>first program ran</th>"
-           "<th>best cost (mean)</th><th>± 1.96 std</th><th>normalised performance (mean)</th><th>± 1.96 std</th>"
+           "<th>best cost (median)</th><th>best cost (mean)</th><th>± 1.96 std</th><th>normalised performance (mean)</th><th>± 1.96 std</th>"
            "<th>evaluations</th><th>wall s</th></tr></thead><tbody>";
   std::set<double> all_max_errors;
   for (const auto& [key, g] : groups) {
     const Stats c = MeanStd(g.costs), e = MeanStd(g.evaluations), w = MeanStd(g.walls);
+    const double cost_median = Quantile(g.costs, 0.5);
     // Only runs whose task defines a maximum error have a performance (a task-less bbo run has none).
     const bool has_performance = !g.performances.empty();
     const Stats p = MeanStd(g.performances);
@@ -528,7 +523,7 @@ int RunReport(const std::string& sweep_dir) {
     const std::string shown = g_legends.count(g.series) ? key + " — " + g_legends[g.series] : key;
     const std::string ran = g.with_programs > 0 ? std::to_string(g.programs_ran) + "/" + std::to_string(g.with_programs) : "–";
     const double ran_rate = g.with_programs > 0 ? static_cast<double>(g.programs_ran) / g.with_programs : NAN;
-    md << "| " << shown << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << ran << " | " << Fmt(c.mean)
+    md << "| " << shown << " | " << g.runs << " | " << g.successes << "/" << g.runs << " | " << ran << " | " << Fmt(cost_median) << " | " << Fmt(c.mean)
        << " ± " << Fmt(1.96 * c.std) << " | "
        << (has_performance ? Fmt(p.mean) + " ± " + Fmt(1.96 * p.std) : "–") << " | " << Fmt(e.mean) << " | "
        << Fmt(w.mean) << " |\n";
@@ -536,11 +531,11 @@ int RunReport(const std::string& sweep_dir) {
         << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
         << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
         << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "," << CsvField(Legend(g.series)) << ","
-        << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "\n";
+        << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "," << Fmt(cost_median) << "\n";
     table << "<tr><td>" << html::Escape(shown) << "</td>" << Cell(g.runs) << "<td data-v=\""
           << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td><td data-v=\""
           << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "\">" << html::Escape(ran) << "</td>"
-          << Cell(c.mean) << Cell(1.96 * c.std) << Cell(has_performance ? p.mean : NAN)
+          << Cell(cost_median) << Cell(c.mean) << Cell(1.96 * c.std) << Cell(has_performance ? p.mean : NAN)
           << Cell(has_performance ? 1.96 * p.std : NAN) << Cell(e.mean) << Cell(w.mean) << "</tr>";
   }
   table << "</tbody></table>";
