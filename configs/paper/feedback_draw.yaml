@@ -12,6 +12,8 @@ description: MOPS with 0, 1 and 2 feedback rounds on drawing (5 seeds, one poole
 base: ../experiments/draw_star.yaml
 overrides:
   method.options.budget: 1000
+  # Every attempt spends its budget in full; the rounds still end at the first successful attempt.
+  method.options.stop_at_target: false
 groups:
   # A task and a seed with that seed's transcript of the pool.
   run:
