@@ -19,6 +19,6 @@ optimizer:
 run:
   # Every trajectory solve starts cold. Warm starts (the default elsewhere) save about 8 % of a push
   # evaluation's solver time (the push is mostly simulation) and make a candidate's cost depend on the
-  # candidates solved before it; with them push_line reached its target in 3 of 5 seeds, without them
-  # in 5 of 5 (environments/push/README.md).
+  # candidates solved before it. Seeds 1-5 of the three tasks: 13 of 15 succeeded warm, 14 cold
+  # (environments/push/README.md).
   warm_start: false
