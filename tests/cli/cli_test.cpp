@@ -292,21 +292,27 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
   testing::TempDir dir;
   dir.Write("sweep.json", R"({"runs": [{"label": "optimizer=cmaes,seed=1", "dir": "run_0"},
                                       {"label": "optimizer=cmaes,seed=2", "dir": "run_1"},
-                                      {"label": "optimizer=cmaes,seed=3", "dir": "run_2"}]})");
+                                      {"label": "optimizer=cmaes,seed=3", "dir": "run_2"},
+                                      {"label": "optimizer=cmaes,seed=4", "dir": "run_3"}]})");
   dir.Write("run_0/result.json", R"({"success": true, "best_cost": 0.5, "max_error": 100,
                                      "normalised_performance": 0.8, "evaluations": 10, "wall_s": 1})");
   dir.Write("run_1/result.json", R"({"success": false, "best_cost": 2, "max_error": 100,
                                      "normalised_performance": 0.6, "evaluations": 30, "wall_s": 3})");
+  dir.Write("run_3/result.json", R"({"success": false, "best_cost": 0.5, "max_error": 100,
+                                     "normalised_performance": 0.8, "evaluations": 20, "wall_s": 2})");
   const auto r = testing::RunCli({"report", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;  // run_2 is missing
-  // mean 0.7, std 0.1414 -> 1.96 std = 0.2772
-  EXPECT_NE(r.out.find("| optimizer=cmaes | 2 | 1/2 | – | 1.25 ± 2.079 | 0.7 ± 0.2772 | 20 | 2 |"), std::string::npos)
+  // costs 0.5, 2, 0.5: median 0.5, mean 1, 1.96 std 1.697; performances 0.8, 0.6, 0.8: mean 0.7333,
+  // 1.96 std 0.2263
+  EXPECT_NE(r.out.find("| optimizer=cmaes | 3 | 1/3 | – | 0.5 | 1 ± 1.697 | 0.7333 ± 0.2263 | 20 | 2 |"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("max error (defined by each task plugin, MaxError()): 100."), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("- run_2 (optimizer=cmaes,seed=3)"), std::string::npos) << r.out;
   std::ifstream csv(dir.path() / "report.csv");
   const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find(",0.7,0.2772,100,20,2"), std::string::npos) << text;
+  EXPECT_NE(text.find(",1,1.697,0.7333,0.2263,100,20,2,"), std::string::npos) << text;
+  EXPECT_NE(text.find(",0.5\n"), std::string::npos) << text;  // cost_median, the last column
   // The bar chart of normalised performance, as PNG and SVG, with the script that redraws it.
   for (const char* f : {"performance.png", "performance.svg", "performance.gp", "performance.dat"}) {
     EXPECT_GT(fs::file_size(dir.path() / "figures" / f), 40u) << f;
