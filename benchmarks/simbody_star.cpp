@@ -5,7 +5,9 @@
 // simulated seconds per CPU second of simulation, the star's cost, the peak pen force and the
 // largest tracking error.
 //
-//   build/benchmarks/mops_bench_simbody_star [servo_frequency ...]   (default: 10 30)
+//   build/benchmarks/mops_bench_simbody_star [[servo:]servo_frequency ...]   (default: 10 30)
+//
+// servo: the simbody option (computed_torque, the default, or impedance), e.g. `impedance:10 10`.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -44,15 +46,20 @@ int main(int argc, char** argv) {
       for (double f : c.normal_force) peak = std::max(peak, f);
     }
     const double simulated = e.trajectory.steps * e.trajectory.dt;
-    std::printf("%-22s CPU %6.3f s per plan (solve %.3f, simulate %.3f s); %.3g simulated s per CPU s of simulation; "
+    // solve_s and simulate_s are wall clock (a busy machine inflates them); the ratio uses this
+    // thread's CPU time for the whole plan (the solve and the scoring are ~0.015 s of it).
+    std::printf("%-34s CPU %6.3f s per plan (wall: solve %.3f, simulate %.3f s); %.3g simulated s per CPU s; "
                 "cost %.4g; peak pen force %.3g N; tracking error %.3g rad%s%s\n",
-                label.c_str(), cpu, e.solve_s, e.simulate_s, simulated / std::max(1e-9, e.simulate_s), e.cost.total,
+                label.c_str(), cpu, e.solve_s, e.simulate_s, simulated / std::max(1e-9, cpu), e.cost.total,
                 peak, e.rollout.max_tracking_error, e.error.empty() ? "" : "; ", e.error.c_str());
   };
   run("kinematic", *registry.Create<Simulator>("kinematic", nullptr, OptionsContext{}));
-  for (const std::string& f : frequencies) {
-    const ConfigNode options = ParseYaml("{servo_frequency: " + f + "}", "command line");
-    run("simbody " + f + " Hz", *registry.Create<Simulator>("simbody", &options, OptionsContext{}));
+  for (const std::string& arg : frequencies) {
+    const std::size_t colon = arg.find(':');
+    const std::string servo = colon == std::string::npos ? "computed_torque" : arg.substr(0, colon);
+    const std::string f = colon == std::string::npos ? arg : arg.substr(colon + 1);
+    const ConfigNode options = ParseYaml("{servo: " + servo + ", servo_frequency: " + f + "}", "command line");
+    run("simbody " + servo + " " + f + " Hz", *registry.Create<Simulator>("simbody", &options, OptionsContext{}));
   }
   return 0;
 }

@@ -21,26 +21,54 @@ SimTK::Rotation ToRotation(const Eigen::Matrix3d& R) {
   return SimTK::Rotation(m, true);
 }
 
-// The servo: tau = kp (q_ref - q) + kd (v_ref - v) - (gravity's generalised force), clamped at the
-// effort.
+// The servo, clamped at the effort. Impedance: tau = kp (q_ref - q) + kd (v_ref - v) - (gravity's
+// generalised force). Computed torque: the inverse dynamics of the desired acceleration a_ref +
+// w^2 (q_ref - q) + 2 zeta w (v_ref - v) with gravity as the applied force, i.e. M a + c - g.
 struct Servo {
   std::vector<SimTK::MobilizedBody> joints;  // one Pin per dof
   std::vector<double> kp, kd, effort;
+  bool computed_torque = false;
+  double w2 = 0, two_zeta_w = 0;  // computed torque's gains (1/s^2, 1/s)
   ReferenceFunction reference;
   const SimTK::Force::Gravity* gravity = nullptr;
   const SimTK::SimbodyMatterSubsystem* matter = nullptr;
+
+  // The reference's acceleration by central differences of its velocity (exact inside a cubic
+  // Hermite piece, whose velocity is quadratic; the mean of both sides at a knot).
+  Eigen::VectorXd Acceleration(double t, int n) const {
+    constexpr double h = 1e-5;
+    Eigen::VectorXd q(n), v_before(n), v_after(n);
+    const double t0 = std::max(0.0, t - h);
+    reference(t0, &q, &v_before);
+    reference(t + h, &q, &v_after);
+    return (v_after - v_before) / (t + h - t0);
+  }
 
   Eigen::VectorXd Torques(const SimTK::State& state, std::vector<char>* saturated) const {
     const int n = static_cast<int>(joints.size());
     Eigen::VectorXd q_ref(n), v_ref(n), tau(n);
     reference(state.getTime(), &q_ref, &v_ref);
     SimTK::Vector g;
-    matter->multiplyBySystemJacobianTranspose(state, gravity->getBodyForces(state), g);
+    if (computed_torque) {
+      const Eigen::VectorXd a_ref = Acceleration(state.getTime(), n);
+      SimTK::Vector a(state.getNU(), 0.0);
+      for (int k = 0; k < n; ++k) {
+        const SimTK::MobilizedBody& j = joints[static_cast<std::size_t>(k)];
+        const double q = j.getOneQ(state, SimTK::MobilizerQIndex(0)), v = j.getOneU(state, SimTK::MobilizerUIndex(0));
+        a[j.getFirstUIndex(state)] = a_ref[k] + w2 * (q_ref[k] - q) + two_zeta_w * (v_ref[k] - v);
+      }
+      // Residual = M a + c - (the applied forces' generalised force): here gravity's.
+      matter->calcResidualForceIgnoringConstraints(state, SimTK::Vector(state.getNU(), 0.0),
+                                                   gravity->getBodyForces(state), a, g);
+    } else {
+      matter->multiplyBySystemJacobianTranspose(state, gravity->getBodyForces(state), g);
+    }
     for (int k = 0; k < n; ++k) {
       const SimTK::MobilizedBody& j = joints[static_cast<std::size_t>(k)];
       const double q = j.getOneQ(state, SimTK::MobilizerQIndex(0)), v = j.getOneU(state, SimTK::MobilizerUIndex(0));
-      const double raw = kp[static_cast<std::size_t>(k)] * (q_ref[k] - q) +
-                         kd[static_cast<std::size_t>(k)] * (v_ref[k] - v) - g[j.getFirstUIndex(state)];
+      const double raw = computed_torque ? g[j.getFirstUIndex(state)]
+                                         : kp[static_cast<std::size_t>(k)] * (q_ref[k] - q) +
+                                               kd[static_cast<std::size_t>(k)] * (v_ref[k] - v) - g[j.getFirstUIndex(state)];
       const double e = effort[static_cast<std::size_t>(k)];
       const double limited = std::clamp(raw, -e, e);
       if (saturated) (*saturated)[static_cast<std::size_t>(k)] = limited != raw;
@@ -133,6 +161,9 @@ Arm::Arm(const std::vector<Link>& links, const std::vector<Sphere>& spheres, con
   SimTK::Matrix M;
   m.matter.calcM(state, M);
   const double w = 2 * M_PI * s.servo_frequency;
+  m.servo.computed_torque = s.computed_torque;
+  m.servo.w2 = w * w;
+  m.servo.two_zeta_w = 2 * s.servo_damping_ratio * w;
   for (int k = 0; k < n; ++k) {
     const int u = m.servo.joints[static_cast<std::size_t>(k)].getFirstUIndex(state);
     m.servo.kp.push_back(M(u, u) * w * w);

@@ -39,6 +39,9 @@ struct HalfSpace {
 struct Settings {
   double accuracy = 1e-4, max_step = 2e-3;
   double servo_frequency = 10, servo_damping_ratio = 1;  ///< Hz; kp = I w^2, kd = 2 zeta I w
+  /// true: tau = M(q) (a_ref + w^2 e + 2 zeta w e') + c(q, v) - g(q), every mode of the tracking error
+  /// at w; false: the per-joint impedance tau = kp e + kd e' - g(q) with the diagonal gains above.
+  bool computed_torque = true;
   double radius = 0.001, stiffness = 1e7, dissipation = 10;
   double static_friction = 0.3, dynamic_friction = 0.2, viscous_friction = 0, transition_velocity = 1e-3;
 };

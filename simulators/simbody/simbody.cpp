@@ -8,10 +8,11 @@
 // plane body, or the box face that faces the frame at the start). Movable bodies are not simulated:
 // pushing is mujoco's. Integration: Runge-Kutta-Merson, error-controlled.
 //
-// The servo per joint: tau = kp (q_ref - q) + kd (v_ref - v) + g(q), the reference a cubic
-// Hermite through the waypoints, kp = I w^2 and kd = 2 zeta I w from the joint-space mass matrix's
-// diagonal at the start, the whole torque clamped at the URDF's effort (the status message says how
-// often a limit was hit).
+// The servo, on a cubic Hermite reference through the waypoints, the whole torque clamped at the
+// URDF's effort (the status message says how often a limit was hit): computed torque (default),
+// tau = M(q) (a_ref + w^2 e + 2 zeta w e') + c(q, v) - g(q), or a per-joint impedance, tau = kp e +
+// kd e' - g(q) with kp = I w^2 and kd = 2 zeta I w from the mass matrix's diagonal at the start
+// (e = q_ref - q, g gravity's generalised force).
 //
 // The Simbody side is arm.cpp (C++17, no NDEBUG; arm.hpp says why); this file turns the scene into
 // its links, spheres and half-spaces and the samples into the domain-free rollout.
@@ -34,6 +35,7 @@ struct SimbodyOptions {
   double max_step = 5e-3;
   double servo_frequency = 10;  // Hz
   double servo_damping_ratio = 1;
+  std::string servo = "computed_torque";
   double tip_radius = 0.001;
   double stiffness = 1e8;     // Pa
   double dissipation = 10;    // s/m
@@ -48,10 +50,15 @@ struct SimbodyOptions {
     d.Add("max_step", &SimbodyOptions::max_step,
           "Largest integration step (s), so a contact is never stepped over.")
         .Above(0);
+    d.Add("servo", &SimbodyOptions::servo,
+          "computed_torque: tau = M(q) (a_ref + w^2 e + 2 zeta w e') + c(q, v) - g(q), the reference's "
+          "acceleration fed forward and every mode of the error at w; impedance: tau = kp e + kd e' - g(q) per "
+          "joint (kp = I w^2, kd = 2 zeta I w, I the mass matrix's diagonal at the start).")
+        .OneOf({"computed_torque", "impedance"});
     d.Add("servo_frequency", &SimbodyOptions::servo_frequency,
-          "Natural frequency of each joint's servo (Hz): kp = I w^2 with I the joint's inertia at the start.")
+          "Natural frequency of the servo's tracking error (Hz).")
         .Above(0);
-    d.Add("servo_damping_ratio", &SimbodyOptions::servo_damping_ratio, "Damping ratio of each joint's servo: kd = 2 zeta I w.")
+    d.Add("servo_damping_ratio", &SimbodyOptions::servo_damping_ratio, "Damping ratio of the servo's tracking error.")
         .AtLeast(0);
     d.Add("tip_radius", &SimbodyOptions::tip_radius,
           "Radius of the sphere centred on a robot frame observed in contact (m): a plan that puts the frame on "
@@ -182,6 +189,7 @@ class Simbody final : public Simulator {
     settings.max_step = o_.max_step;
     settings.servo_frequency = o_.servo_frequency;
     settings.servo_damping_ratio = o_.servo_damping_ratio;
+    settings.computed_torque = o_.servo == "computed_torque";
     settings.radius = o_.tip_radius;
     settings.stiffness = o_.stiffness;
     settings.dissipation = o_.dissipation;

@@ -43,6 +43,31 @@ TEST(Simbody, GravityCompensationHoldsTheHomePose) {
   EXPECT_GT(std::abs(r.joint_torques[1]), 1.0) << "joint 2 holds the arm up";
 }
 
+// In free motion the computed-torque servo follows its reference (its model is the arm's), the
+// per-joint impedance servo lags: joints 1 and 4 swing 0.4 rad in 1 s.
+TEST(Simbody, ComputedTorqueFollowsAFreeMotionThatTheImpedanceServoLags) {
+  const Scene scene(LoadPanda(), PandaBase(), PandaHome());
+  Trajectory path;
+  path.steps = 20;
+  path.dofs = 7;
+  path.dt = 0.05;
+  for (int t = 0; t < path.steps; ++t) {
+    Eigen::VectorXd q = PandaHome();
+    const double s = 0.5 - 0.5 * std::cos(M_PI * (t + 1) / path.steps);  // smooth from rest to rest
+    q[0] += 0.4 * s;
+    q[3] += 0.4 * s;
+    path.q.insert(path.q.end(), q.data(), q.data() + 7);
+  }
+  const Rollout computed = Make<Simulator>("simbody")->Simulate(scene, path, Observation{});
+  const Rollout impedance = Make<Simulator>("simbody", "{servo: impedance}")->Simulate(scene, path, Observation{});
+  ASSERT_EQ(computed.status, SimulationStatus::kOk) << computed.message;
+  ASSERT_EQ(impedance.status, SimulationStatus::kOk) << impedance.message;
+  std::printf("tracking error: computed torque %.3g rad, impedance %.3g rad\n", computed.max_tracking_error,
+              impedance.max_tracking_error);
+  EXPECT_LT(computed.max_tracking_error, 1e-4);
+  EXPECT_GT(impedance.max_tracking_error, 10 * computed.max_tracking_error);
+}
+
 // A link let go: a point mass 1 m out on a horizontal pin whose torque limit is ~0 (the servo and
 // the gravity compensation are clamped away) falls freely at first: its drop is g t^2 / 2 (the
 // pendulum's correction is O(theta^2), 1e-4 here).
