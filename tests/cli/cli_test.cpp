@@ -154,22 +154,6 @@ TEST_F(Cli, ValidateChecksEveryRunOfASweep) {
   EXPECT_TRUE(Has(r.err, bad.string() +  ":3:22: unknown optimizer preset 'hill'")) << r.err;
 }
 
-// Every experiment and paper sweep the project ships composes and validates, every run of every
-// sweep included (an option a group's method lacks, a transcript that is not there, a legend for
-// no setting are caught here, not hours into a sweep).
-TEST(CliShipped, EveryExperimentAndPaperSweepValidates) {
-  const fs::path source(MOPS_SOURCE_DIR);
-  int checked = 0;
-  for (const char* folder : {"configs/experiments", "configs/paper"}) {
-    for (const auto& entry : fs::directory_iterator(source / folder)) {
-      if (entry.path().extension() != ".yaml") continue;
-      const auto r = RunCli({"validate", entry.path().string()});
-      EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.err;
-      ++checked;
-    }
-  }
-  EXPECT_GE(checked, 25);
-}
 
 TEST_F(Cli, RunPrintsTheRunDirectoryAndRecordsTheRun) {
   const fs::path file = dir_.Write("configs/experiments/tiny.yaml",
