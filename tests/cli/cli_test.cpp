@@ -154,7 +154,6 @@ TEST_F(Cli, ValidateChecksEveryRunOfASweep) {
   EXPECT_TRUE(Has(r.err, bad.string() +  ":3:22: unknown optimizer preset 'hill'")) << r.err;
 }
 
-
 TEST_F(Cli, RunPrintsTheRunDirectoryAndRecordsTheRun) {
   const fs::path file = dir_.Write("configs/experiments/tiny.yaml",
                                    "defaults: {optimizer: cmaes}\nmethod: {plugin: bbo, options: {budget: 40, dimension: 3}}\n");
