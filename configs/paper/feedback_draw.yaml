@@ -4,7 +4,9 @@
 # show the spread the paper discusses: seed 1's first program is right, seed 2's has the task's
 # recorded flaw (assets/transcripts/draw_<task>_mops.yaml), seed 3's raises, seed 4 needs two rounds
 # (no code, then the flaw, then the fix), seed 5's starts off the board. `mops report` gives the
-# best cost and normalised performance per round count.
+# best cost and normalised performance per round count, and a "Success by feedback round" table read
+# from the runs' attempts, in which the 2-round runs alone give what the 0- and 1-round groups give
+# (configs/paper/feedback_push.yaml relies on that).
 #
 #   mops sweep configs/paper/feedback_draw.yaml --jobs 2
 #   mops report sweeps/feedback_draw

@@ -7,11 +7,18 @@
 # (no code, then the flaw), seed 5's pushes the wrong way. Unlike drawing, a right program does not
 # always reach the target within one attempt, so the rounds' spread is not the pool's alone.
 #
+# Every run is allowed 2 feedback rounds and the report's "Success by feedback round" table reads
+# rounds 0, 1 and 2 from its attempts: a run allowed fewer rounds makes the same first attempts (same
+# seed, same replies), as configs/paper/feedback_draw.yaml shows by running all three (its 0- and
+# 1-round groups equal the 2-round runs' first attempts in all 15 runs). That is a third of the
+# compute of running each round count.
+#
 #   mops sweep configs/paper/feedback_push.yaml --jobs 2
 #   mops report sweeps/feedback_push
-description: MOPS with 0, 1 and 2 feedback rounds on pushing (5 seeds, one pooled transcript each)
+description: MOPS with up to 2 feedback rounds on pushing, success read per round (5 seeds, one pooled transcript each)
 base: ../experiments/push_line.yaml
 overrides:
+  method.options.max_feedbacks: 2
   method.options.stop_at_target: false
 groups:
   # A task and a seed with that seed's transcript of the pool.
@@ -31,10 +38,3 @@ groups:
     - {task.plugin: push_wall, environment: push_wall, seed: 3, llm.options.transcript: ../../assets/transcripts/pool/push_wall_3.yaml}
     - {task.plugin: push_wall, environment: push_wall, seed: 4, llm.options.transcript: ../../assets/transcripts/pool/push_wall_4.yaml}
     - {task.plugin: push_wall, environment: push_wall, seed: 5, llm.options.transcript: ../../assets/transcripts/pool/push_wall_5.yaml}
-axes:
-  method.options.max_feedbacks: [0, 1, 2]
-# What the report's tables and figures call each compared setting.
-legends:
-  "method.options.max_feedbacks=0": "0 feedback rounds"
-  "method.options.max_feedbacks=1": "1 feedback round"
-  "method.options.max_feedbacks=2": "2 feedback rounds"

@@ -97,7 +97,35 @@ struct Group {
   int successes = 0, runs = 0;
   int programs_ran = 0;  // runs whose first program gave plans (the paper's Table 1 measure)
   int with_programs = 0;  // runs that record attempts (a bbo run has no program)
+  // Per run that records attempts: after attempt k (feedback round k), whether its best so far
+  // met the target. A run that succeeded stops there; later rounds count it as a success.
+  std::vector<std::vector<bool>> rounds;
 };
+
+// The fraction of `g`'s runs that met the target within feedback round k, for k < `rounds`; NaN
+// where some run has no round k (it failed its last attempt before: its method allowed no more).
+std::vector<double> SuccessByRound(const Group& g, std::size_t rounds) {
+  std::vector<double> rate(g.rounds.empty() ? 0 : rounds, NAN);
+  for (std::size_t k = 0; k < rate.size(); ++k) {
+    int met = 0;
+    bool all_have_it = true;
+    for (const auto& r : g.rounds) {
+      all_have_it = all_have_it && (k < r.size() || (!r.empty() && r.back()));
+      met += !r.empty() && r[std::min(k, r.size() - 1)];
+    }
+    if (all_have_it) rate[k] = static_cast<double>(met) / static_cast<double>(g.rounds.size());
+  }
+  return rate;
+}
+
+// The most attempts any run of any group made.
+std::size_t MostRounds(const std::map<std::string, Group>& groups) {
+  std::size_t most = 0;
+  for (const auto& [key, g] : groups) {
+    for (const auto& r : g.rounds) most = std::max(most, r.size());
+  }
+  return most;
+}
 
 // What the figures and tables call a compared setting: the sweep's `legends:` entry, else the
 // setting itself ("(all)" when the sweep compares nothing).
@@ -487,6 +515,17 @@ int RunReport(const std::string& sweep_dir) {
                                           ? first["program_failures"].get<double>()
                                           : 0;
       if (first.value("status", "") == "ok" && program_failures < evaluations) ++g.programs_ran;
+      if (r.contains("target") && r["target"].is_number()) {
+        const double target = r["target"].get<double>();
+        double best = INFINITY;
+        std::vector<bool> within;
+        for (const json& a : r["per_attempt"]) {
+          if (a.is_object() && a.contains("best_cost") && a["best_cost"].is_number())
+            best = std::min(best, a["best_cost"].get<double>());
+          within.push_back(best <= target);
+        }
+        g.rounds.push_back(std::move(within));
+      }
     }
     if (r.contains("best_cost") && r["best_cost"].is_number())
       g.costs.push_back(r["best_cost"].get<double>());
@@ -505,7 +544,7 @@ int RunReport(const std::string& sweep_dir) {
   md << "| runs of | n | success | first program ran | best cost (median) | best cost (mean ± 1.96 std) | normalised "
         "performance (mean ± 1.96 std) | evaluations | wall s |\n|---|---|---|---|---|---|---|---|---|\n";
   csv << "group,task,compared,runs,success_rate,cost_mean,cost_ci,performance_mean,performance_ci,max_error,"
-         "evaluations_mean,wall_mean,legend,first_program_ran_rate,cost_median\n";
+         "evaluations_mean,wall_mean,legend,first_program_ran_rate,cost_median,success_by_round\n";
   std::ostringstream table;  // the same table for report.html, sortable
   table << "<table class=\"sortable\" id=\"summary\"><thead><tr><th>runs of</th><th>n</th><th>success</th>"
            "<th>first program ran</th>"
@@ -531,7 +570,10 @@ int RunReport(const std::string& sweep_dir) {
         << Fmt(static_cast<double>(g.successes) / g.runs) << "," << Fmt(c.mean) << "," << Fmt(1.96 * c.std)
         << "," << (has_performance ? Fmt(p.mean) : "") << "," << (has_performance ? Fmt(1.96 * p.std) : "")
         << "," << max_error << "," << Fmt(e.mean) << "," << Fmt(w.mean) << "," << CsvField(Legend(g.series)) << ","
-        << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "," << Fmt(cost_median) << "\n";
+        << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "," << Fmt(cost_median) << ",";
+    const std::vector<double> by_round = SuccessByRound(g, MostRounds(groups));
+    for (std::size_t k = 0; k < by_round.size(); ++k) csv << (k ? ";" : "") << (std::isfinite(by_round[k]) ? Fmt(by_round[k]) : "");
+    csv << "\n";
     table << "<tr><td>" << html::Escape(shown) << "</td>" << Cell(g.runs) << "<td data-v=\""
           << Fmt(static_cast<double>(g.successes) / g.runs) << "\">" << g.successes << "/" << g.runs << "</td><td data-v=\""
           << (g.with_programs > 0 ? Fmt(ran_rate) : "") << "\">" << html::Escape(ran) << "</td>"
@@ -539,6 +581,45 @@ int RunReport(const std::string& sweep_dir) {
           << Cell(has_performance ? 1.96 * p.std : NAN) << Cell(e.mean) << Cell(w.mean) << "</tr>";
   }
   table << "</tbody></table>";
+  // Fig. 6 from the runs' own attempts: a run allowed two feedback rounds holds what one with zero
+  // or one would have done (its first attempts are theirs, the seeds and replies being the same).
+  const std::size_t most_rounds = MostRounds(groups);
+  std::ostringstream rounds_md;
+  if (most_rounds > 1) {
+    rounds_md << "\nSuccess by feedback round (round k: the best of a run's attempts 1..k+1 met the target; a run that "
+          "succeeded earlier counts; blank where a run failed its last attempt before round k):\n\n| runs of | n |";
+    table << "<h3>Success by feedback round</h3><table class=\"sortable\" id=\"rounds\"><thead><tr><th>runs of</th>"
+             "<th>n</th>";
+    for (std::size_t k = 0; k < most_rounds; ++k) {
+      rounds_md << " round " << k << " |";
+      table << "<th>round " << k << "</th>";
+    }
+    rounds_md << "\n|---|---|";
+    table << "</tr></thead><tbody>";
+    for (std::size_t k = 0; k < most_rounds; ++k) rounds_md << "---|";
+    rounds_md << "\n";
+    for (const auto& [key, g] : groups) {
+      const std::vector<double> by_round = SuccessByRound(g, most_rounds);
+      if (by_round.empty()) continue;
+      const std::string shown = g_legends.count(g.series) ? key + " — " + g_legends[g.series] : key;
+      const int n = static_cast<int>(g.rounds.size());
+      rounds_md << "| " << shown << " | " << n << " |";
+      table << "<tr><td>" << html::Escape(shown) << "</td>" << Cell(n);
+      for (std::size_t k = 0; k < most_rounds; ++k) {
+        if (std::isfinite(by_round[k])) {
+          const std::string met = std::to_string(static_cast<int>(std::lround(by_round[k] * n))) + "/" + std::to_string(n);
+          rounds_md << " " << met << " |";
+          table << "<td data-v=\"" << Fmt(by_round[k]) << "\">" << met << "</td>";
+        } else {
+          rounds_md << " |";
+          table << "<td data-v=\"\">–</td>";
+        }
+      }
+      rounds_md << "\n";
+      table << "</tr>";
+    }
+    table << "</tbody></table>";
+  }
   std::string max_error_note;
   if (!all_max_errors.empty()) {
     md << "\nNormalised performance = 1 - log(1 + best cost) / log(1 + max error), clamped to [0, 1]; max "
@@ -553,6 +634,7 @@ int RunReport(const std::string& sweep_dir) {
     md << ".\n";
     max_error_note += ".";
   }
+  md << rounds_md.str();
 
   // Figures: skipped (with a warning) where gnuplot is missing, never a reason to lose the table.
   std::vector<std::string> figures;

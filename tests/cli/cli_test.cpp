@@ -295,7 +295,7 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
   std::ifstream csv(dir.path() / "report.csv");
   const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(",1,1.697,0.7333,0.2263,100,20,2,"), std::string::npos) << text;
-  EXPECT_NE(text.find(",0.5\n"), std::string::npos) << text;  // cost_median, the last column
+  EXPECT_NE(text.find(",0.5,\n"), std::string::npos) << text;  // cost_median; no attempts, no rounds
   // The bar chart of normalised performance, as PNG and SVG, with the script that redraws it.
   for (const char* f : {"performance.png", "performance.svg", "performance.gp", "performance.dat"}) {
     EXPECT_GT(fs::file_size(dir.path() / "figures" / f), 40u) << f;
@@ -305,6 +305,38 @@ TEST(CliSweep, ReportAggregatesNormalisedPerformance) {
 
 // A sweep's legends name its settings in the tables and figures; the raw costs get their own
 // log-axis figure with each task's target; a single-evaluation setting is a marker, not a line.
+// Fig. 6 from the runs' attempts: round k counts the runs whose best of attempts 1..k+1 met the
+// target; a run that succeeded stops and counts later, one that failed its last attempt leaves the
+// rounds it never had blank.
+TEST(CliSweep, SuccessByFeedbackRoundComesFromTheAttempts) {
+  testing::TempDir dir;
+  dir.Write("sweep.json", R"({"runs": [{"label": "method=mops,seed=1", "dir": "a"}, {"label": "method=mops,seed=2", "dir": "b"},
+                                      {"label": "method=mops,seed=3", "dir": "c"}, {"label": "method=cap,seed=1", "dir": "d"}]})");
+  auto write = [&dir](const std::string& run, const std::string& costs, bool success) {
+    std::string attempts;
+    for (char c : costs) {
+      if (c == ' ') continue;
+      attempts += std::string(attempts.empty() ? "" : ", ") + "{\"status\": \"ok\", \"evaluations\": 10, \"best_cost\": " +
+                  (c == 'n' ? std::string("null") : std::string(1, c)) + "}";
+    }
+    dir.Write(run + "/result.json", std::string("{\"success\": ") + (success ? "true" : "false") +
+                                        ", \"best_cost\": 1, \"target\": 1.5, \"per_attempt\": [" + attempts + "]}");
+  };
+  write("a", "5 1", true);     // succeeds in round 1
+  write("b", "5 n 2", false);  // fails all three rounds (the second attempt gave no cost)
+  write("c", "1", true);       // succeeds at once
+  write("d", "5", false);      // one attempt, failed: no round 1 or 2
+  const auto r = testing::RunCli({"report", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| runs of | n | round 0 | round 1 | round 2 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| method=mops | 3 | 1/3 | 2/3 | 2/3 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| method=cap | 1 | 0/1 | | |"), std::string::npos) << r.out;
+  std::ifstream csv(dir.path() / "report.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(",0.3333;0.6667;0.6667\n"), std::string::npos) << text;
+  EXPECT_NE(text.find(",0;;\n"), std::string::npos) << text;
+}
+
 TEST(CliSweep, LegendsNameSettingsAndRawCostsHaveAFigure) {
   testing::TempDir dir;
   dir.Write("sweep.json", R"j({"legends": {"method=mops": "MOPS (CMA-ES)", "method=cap": "CaP"},
