@@ -263,6 +263,44 @@ bool RawCostFigure(const fs::path& dir, const std::vector<std::string>& tasks, c
 
 // Best cost over evaluations for one task: median over seeds, band from the 25th to the 75th
 // percentile. A run that stopped early (it reached its target) keeps its last best.
+// The paper's Fig. 6: per task and compared setting (a cluster), one bar per feedback round, the
+// fraction of runs that met the target within it (read from the runs' attempts; no bar where a
+// setting's runs ended before that round).
+bool RoundsFigure(const fs::path& dir, const std::vector<std::string>& tasks, const std::vector<std::string>& series,
+                  const std::map<std::string, Group>& groups) {
+  const std::size_t most = MostRounds(groups);
+  if (most < 2) return false;
+  std::ostringstream d;
+  d << "# setting";
+  for (std::size_t k = 0; k < most; ++k) d << " round_" << k;
+  d << "\n";
+  bool any = false;
+  for (const std::string& t : tasks) {
+    for (const std::string& s : series) {
+      for (const auto& [key, g] : groups) {
+        if (g.task != t || g.series != s || g.rounds.empty()) continue;
+        d << GnuplotString((t.empty() ? std::string("(no task)") : t) + " " + Legend(s));
+        for (double v : SuccessByRound(g, most)) d << " " << (std::isfinite(v) ? Fmt(v) : std::string("NaN"));
+        d << "\n";
+        any = true;
+      }
+    }
+  }
+  if (!any) return false;
+  WriteFileAtomic(dir / "rounds.dat", d.str());
+  std::ostringstream p;
+  p << "set title 'success by feedback round (best of attempts 1..k+1 met the target)'\n";
+  p << "set ylabel 'success rate'\nset yrange [0:1.05]\nset grid ytics\n";
+  p << "set style data histograms\nset style histogram clustered gap 1\n";
+  p << "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset xtics rotate by -30\n";
+  p << "set key outside below center horizontal\nplot ";
+  for (std::size_t k = 0; k < most; ++k) {
+    p << (k ? ", " : "") << "'rounds.dat' using " << k + 2 << (k == 0 ? ":xtic(1)" : "") << " title 'round " << k << "'";
+  }
+  p << "\n";
+  return Gnuplot(dir, "rounds", p.str());
+}
+
 bool CostFigure(const fs::path& dir, const std::string& stem, const std::string& task,
                 const std::vector<const Group*>& groups) {
   std::ostringstream plot;
@@ -646,6 +684,7 @@ int RunReport(const std::string& sweep_dir) {
     if (any_performance && PerformanceFigure(fig, tasks, series, groups))
       figures.push_back("figures/performance");
     if (RawCostFigure(fig, tasks, series, groups, targets)) figures.push_back("figures/raw_cost");
+    if (RoundsFigure(fig, tasks, series, groups)) figures.push_back("figures/rounds");
     for (const std::string& t : tasks) {
       std::vector<const Group*> of_task;
       for (const std::string& s : series) {

@@ -335,6 +335,12 @@ TEST(CliSweep, SuccessByFeedbackRoundComesFromTheAttempts) {
   const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(",0.3333;0.6667;0.6667\n"), std::string::npos) << text;
   EXPECT_NE(text.find(",0;;\n"), std::string::npos) << text;
+  // Fig. 6 as bars per round, with its data: round 1 and 2 of the cap group have no bar.
+  EXPECT_GT(fs::file_size(dir.path() / "figures" / "rounds.png"), 40u);
+  std::ifstream dat(dir.path() / "figures" / "rounds.dat");
+  const std::string rows((std::istreambuf_iterator<char>(dat)), std::istreambuf_iterator<char>());
+  EXPECT_NE(rows.find(" 0 NaN NaN\n"), std::string::npos) << rows;
+  EXPECT_NE(rows.find(" 0.3333 0.6667 0.6667\n"), std::string::npos) << rows;
 }
 
 TEST(CliSweep, LegendsNameSettingsAndRawCostsHaveAFigure) {
