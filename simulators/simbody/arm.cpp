@@ -48,7 +48,9 @@ struct Servo {
     const int n = static_cast<int>(joints.size());
     Eigen::VectorXd q_ref(n), v_ref(n), tau(n);
     reference(state.getTime(), &q_ref, &v_ref);
-    SimTK::Vector g;
+    // Per mobility: computed torque's full torque (M a + c - g), or the impedance servo's gravity
+    // term g alone.
+    SimTK::Vector f;
     if (computed_torque) {
       const Eigen::VectorXd a_ref = Acceleration(state.getTime(), n);
       SimTK::Vector a(state.getNU(), 0.0);
@@ -59,16 +61,16 @@ struct Servo {
       }
       // Residual = M a + c - (the applied forces' generalised force): here gravity's.
       matter->calcResidualForceIgnoringConstraints(state, SimTK::Vector(state.getNU(), 0.0),
-                                                   gravity->getBodyForces(state), a, g);
+                                                   gravity->getBodyForces(state), a, f);
     } else {
-      matter->multiplyBySystemJacobianTranspose(state, gravity->getBodyForces(state), g);
+      matter->multiplyBySystemJacobianTranspose(state, gravity->getBodyForces(state), f);
     }
     for (int k = 0; k < n; ++k) {
       const SimTK::MobilizedBody& j = joints[static_cast<std::size_t>(k)];
       const double q = j.getOneQ(state, SimTK::MobilizerQIndex(0)), v = j.getOneU(state, SimTK::MobilizerUIndex(0));
-      const double raw = computed_torque ? g[j.getFirstUIndex(state)]
+      const double raw = computed_torque ? f[j.getFirstUIndex(state)]
                                          : kp[static_cast<std::size_t>(k)] * (q_ref[k] - q) +
-                                               kd[static_cast<std::size_t>(k)] * (v_ref[k] - v) - g[j.getFirstUIndex(state)];
+                                               kd[static_cast<std::size_t>(k)] * (v_ref[k] - v) - f[j.getFirstUIndex(state)];
       const double e = effort[static_cast<std::size_t>(k)];
       const double limited = std::clamp(raw, -e, e);
       if (saturated) (*saturated)[static_cast<std::size_t>(k)] = limited != raw;
