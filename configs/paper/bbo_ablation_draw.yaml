@@ -26,7 +26,7 @@ groups:
     - {optimizer: cmaes}
     - {optimizer: hill_climbing}
     - {optimizer: random_search}
-    - {optimizer: hill_climbing_reference}
+    - {optimizer: hill_climbing_reference, seeds: [1]}  # deterministic: every seed gives this run
     - {optimizer: hill_climbing_fixed}
   task:
     - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}

@@ -18,7 +18,7 @@ groups:
     - {optimizer: cmaes_push}
     - {optimizer: hill_climbing}
     - {optimizer: random_search}
-    - {optimizer: hill_climbing_reference}
+    - {optimizer: hill_climbing_reference, seeds: [1]}  # deterministic: every seed gives this run
     - {optimizer: hill_climbing_fixed}
   task:
     - {task.plugin: push_line, environment: push, llm.options.transcript: ../../assets/transcripts/push_line_mops.yaml}

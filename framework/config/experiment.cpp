@@ -667,6 +667,46 @@ struct SweepSpec {
   }
 };
 
+// A group value's `seeds: [..]`: distinct seeds, each one of the sweep's `seeds`.
+std::vector<int> GroupSeeds(const ConfigNode::Entry& e, const std::vector<int>& sweep_seeds, const std::string& group,
+                            std::vector<Diagnostic>& problems) {
+  std::vector<int> out;
+  const std::string what = "'seeds' in a value of group '" + group + "'";
+  if (sweep_seeds.empty()) {
+    problems.push_back(Diagnostic{e.key_location, what + " needs the sweep's top-level 'seeds' (it picks some of them)"});
+    return out;
+  }
+  if (!e.value.IsSequence() || e.value.items().empty()) {
+    problems.push_back(Diagnostic{e.value.location(), what + " must be a non-empty list of the sweep's seeds"});
+    return out;
+  }
+  for (const ConfigNode& item : e.value.items()) {
+    int seed = 0;
+    std::size_t used = 0;
+    bool ok = item.IsScalar() && !item.scalar().empty();
+    if (ok) {
+      try {
+        seed = std::stoi(item.scalar(), &used);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+      ok = ok && used == item.scalar().size();
+    }
+    if (!ok) {
+      problems.push_back(Diagnostic{item.location(), what + ": '" + (item.IsScalar() ? item.scalar() : "a non-scalar") +
+                                                         "' is not an integer seed"});
+    } else if (std::find(sweep_seeds.begin(), sweep_seeds.end(), seed) == sweep_seeds.end()) {
+      problems.push_back(Diagnostic{item.location(), what + ": seed " + std::to_string(seed) +
+                                                         " is not one of the sweep's seeds"});
+    } else if (std::find(out.begin(), out.end(), seed) != out.end()) {
+      problems.push_back(Diagnostic{item.location(), what + ": seed " + std::to_string(seed) + " comes twice"});
+    } else {
+      out.push_back(seed);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Sweep LoadSweep(const fs::path& file) {
@@ -691,6 +731,9 @@ Sweep LoadSweep(const fs::path& file) {
     std::string name;
     std::vector<std::vector<Override>> values;
     std::vector<std::string> labels;
+    // A group value's `seeds:` (a subset of the sweep's): the only seeds its runs take, e.g. one
+    // for a deterministic optimiser whose seeds would all give the same run. Empty: all of them.
+    std::vector<std::vector<int>> seeds;
     SourceLocation where;
   };
   std::vector<Axis> axes;
@@ -734,8 +777,13 @@ Sweep LoadSweep(const fs::path& file) {
           continue;
         }
         std::vector<Override> set;
+        std::vector<int> only_seeds;
         std::string choices, all;
         for (const ConfigNode::Entry& e : item.entries()) {
+          if (e.key == "seeds") {
+            only_seeds = GroupSeeds(e, spec.seeds, g.key, problems);
+            continue;
+          }
           std::vector<std::string> path = key_path(e.key, e.key_location, "key");
           if (path.empty()) continue;
           Override o{path, e.value, OverrideText(path, e.value), e.value.location()};
@@ -750,7 +798,12 @@ Sweep LoadSweep(const fs::path& file) {
           all += (all.empty() ? "" : ",") + o.text;
           set.push_back(std::move(o));
         }
+        if (set.empty() && !only_seeds.empty()) {
+          problems.push_back(Diagnostic{item.location(), "a value of group '" + g.key +
+                                                             "' needs a key path: value besides 'seeds'"});
+        }
         axis.values.push_back(std::move(set));
+        axis.seeds.push_back(std::move(only_seeds));
         axis.labels.push_back(choices.empty() ? all : choices);
       }
       axes.push_back(std::move(axis));
@@ -774,6 +827,7 @@ Sweep LoadSweep(const fs::path& file) {
         Override o{path, value, OverrideText(path, value), value.location()};
         axis.labels.push_back(o.text);
         axis.values.push_back({std::move(o)});
+        axis.seeds.emplace_back();
       }
       axes.push_back(std::move(axis));
     }
@@ -834,6 +888,12 @@ Sweep LoadSweep(const fs::path& file) {
   int index = 0;
   for (const std::vector<std::size_t>& combo : combos) {
     for (std::size_t s = 0; s < seeds.size(); ++s) {
+      bool taken = true;  // a group value that names its seeds skips the others
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        const std::vector<int>& only = axes[a].seeds[combo[a]];
+        taken &= only.empty() || std::find(only.begin(), only.end(), seeds[s].value_or(0)) != only.end();
+      }
+      if (!taken) continue;
       SweepRun run;
       run.index = index++;
       run.overrides = fixed;

@@ -233,6 +233,48 @@ TEST_F(SweepTest, GroupsAndFixedOverrides) {
   EXPECT_THROW(LoadSweep(not_map), ConfigError);
 }
 
+// A group value's `seeds` runs that value with only those of the sweep's seeds (a deterministic
+// optimiser needs one); the other values keep all of them, and the labels do not change.
+TEST_F(SweepTest, AGroupValueCanTakeSomeOfTheSeeds) {
+  const auto sweep_file = dir_.Write("configs/sweeps/gs.yaml",
+                                     "base: ../experiments/e.yaml\nseeds: [1, 2, 3]\n"
+                                     "groups:\n  pick:\n    - {optimizer: cmaes}\n"
+                                     "    - {optimizer: hc, seeds: [2]}\n"
+                                     "axes:\n  method.options.dimension: [2, 4]\n");
+  const Sweep s = LoadSweep(sweep_file);
+  std::vector<std::string> labels;
+  for (const SweepRun& r : s.runs) labels.push_back(r.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{
+                        "optimizer=cmaes,method.options.dimension=2,seed=1", "optimizer=cmaes,method.options.dimension=2,seed=2",
+                        "optimizer=cmaes,method.options.dimension=2,seed=3", "optimizer=cmaes,method.options.dimension=4,seed=1",
+                        "optimizer=cmaes,method.options.dimension=4,seed=2", "optimizer=cmaes,method.options.dimension=4,seed=3",
+                        "optimizer=hc,method.options.dimension=2,seed=2", "optimizer=hc,method.options.dimension=4,seed=2"}));
+  for (std::size_t i = 0; i < s.runs.size(); ++i) EXPECT_EQ(s.runs[i].index, static_cast<int>(i));
+  const std::vector<Experiment> runs = ValidateSweep(s, {}, BuiltinRegistry());
+  ASSERT_EQ(runs.size(), 8u);
+  EXPECT_EQ(runs[6].settings.seed, 2);
+  EXPECT_EQ(runs[6].Plugin(PluginKind::kOptimizer)->name, "hill_climbing");
+
+  auto error = [&](const std::string& name, const std::string& text) {
+    try {
+      LoadSweep(dir_.Write("configs/sweeps/" + name, text));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string head = "base: ../experiments/e.yaml\nseeds: [1, 2]\ngroups:\n  pick:\n";
+  EXPECT_NE(error("a.yaml", head + "    - {optimizer: hc, seeds: [3]}\n").find("a.yaml:5:31: 'seeds' in a value of group 'pick': seed 3 is not one of the sweep's seeds"),
+            std::string::npos);
+  EXPECT_NE(error("b.yaml", head + "    - {optimizer: hc, seeds: [1, x]}\n").find("'x' is not an integer seed"), std::string::npos);
+  EXPECT_NE(error("c.yaml", head + "    - {optimizer: hc, seeds: [1, 1]}\n").find("seed 1 comes twice"), std::string::npos);
+  EXPECT_NE(error("d.yaml", head + "    - {optimizer: hc, seeds: 1}\n").find("must be a non-empty list"), std::string::npos);
+  EXPECT_NE(error("e.yaml", head + "    - {seeds: [1]}\n").find("needs a key path: value besides 'seeds'"), std::string::npos);
+  EXPECT_NE(error("f.yaml", "base: ../experiments/e.yaml\ngroups:\n  pick:\n    - {optimizer: hc, seeds: [1]}\n")
+                .find("needs the sweep's top-level 'seeds'"),
+            std::string::npos);
+}
+
 TEST_F(SweepTest, BadAxisValueFailsBeforeAnyRunNamingTheSweepLine) {
   const auto sweep_file = dir_.Write("configs/sweeps/s.yaml",
                                      "base: ../experiments/e.yaml\nseeds: [1, 2]\naxes:\n"

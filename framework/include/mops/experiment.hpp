@@ -145,13 +145,17 @@ Experiment ValidateExperiment(ComposedConfig composed, const PluginRegistry& reg
 ///     task:
 ///       - {task.plugin: star, llm.options.transcript: ../../assets/transcripts/draw_star_mops.yaml}
 ///       - {task.plugin: hash, llm.options.transcript: ../../assets/transcripts/draw_hash_mops.yaml}
+///     optimizer:
+///       - {optimizer: cmaes}
+///       - {optimizer: hill_climbing_reference, seeds: [1]}   # deterministic: one seed is all its seeds
 ///   axes:
 ///     optimizer: [cmaes, hill_climbing]
 ///     method.options.dimension: [10, 20]
 ///
 /// Groups come first, then axes, each in file order. A group value is labelled by its choices: its
 /// one-segment keys ("method=mops") and plugin picks ("task.plugin: star" gives "task=star"), or by
-/// all its keys when it has none; labels must differ within an axis.
+/// all its keys when it has none; labels must differ within an axis. A group value's `seeds` (some of
+/// the sweep's seeds) limits the runs taking that value to those seeds.
 struct SweepRun {
   int index = 0;
   std::vector<Override> overrides;  ///< the sweep's fixed overrides, axis values, then seed
