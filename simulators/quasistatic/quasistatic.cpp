@@ -51,8 +51,11 @@
 namespace mops::simulators {
 namespace {
 
+enum class Support { kUniform, kCorners };
+
 struct QuasistaticOptions {
   int substeps = 4;
+  Support support = Support::kUniform;
   double pusher_friction = 1.0;
   double gravity = 9.81;
   double stabilization_time = 0.02;
@@ -71,6 +74,10 @@ struct QuasistaticOptions {
     d.Add("substeps", &QuasistaticOptions::substeps,
           "Samples of the pusher's path per trajectory step (it moves linearly between them; each is a restart).")
         .InRange(1, 1000);
+    d.Add("support", &QuasistaticOptions::support, {{"uniform", Support::kUniform}, {"corners", Support::kCorners}},
+          "How a slider's weight rests on the plane, which sets its limit surface's c = m_max/f_max: uniform "
+          "pressure over the footprint (0.3826 side for a square), or four equal corner supports (c = half the "
+          "footprint's diagonal, 0.7071 side: the contact points MuJoCo gives a box resting on a plane).");
     d.Add("pusher_friction", &QuasistaticOptions::pusher_friction,
           "Friction coefficient between the robot's shapes and a slider (mujoco's robot_friction); between two "
           "sliders the larger of their frictions.")
@@ -511,7 +518,8 @@ void Run::FindSliders() {
     s.z_hi = s.z + half_height;
     s.theta0 = std::atan2(axis_x.y(), axis_x.x());
     s.R0 = b.pose.R;
-    s.c = RectangleLimitLength(b.size[ax], b.size[ay]);
+    s.c = o_.support == Support::kCorners ? std::hypot(b.size[ax], b.size[ay]) / 2
+                                           : RectangleLimitLength(b.size[ax], b.size[ay]);
     s.f_max = support->friction * b.mass * o_.gravity;
     s.friction = b.friction;
     sliders_.push_back(s);
