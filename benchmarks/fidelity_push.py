@@ -4,7 +4,7 @@
 For each push task, the corrected program of its shipped MOPS transcript (the last reply) is run at
 its initial guess and at N-1 candidates around it (every parameter moved by N(0, sigma), seed fixed),
 through `mops program run --json` once per simulator (same plan: the solver's part is identical).
-Per candidate: both costs, the final-pose error of the movable bodies (mean planar distance and mean
+Per candidate: both costs, whether quasistatic let a contact pass through, the final-pose error of the movable bodies (mean planar distance and mean
 |yaw difference| between the two simulators' final poses) and each simulator's time (the rollout's
 `simulate_s`, the simulation alone). Then per task: Spearman's rank correlation of the costs, the
 median final-pose error, the median simulation time each way and their ratio, and a log-log scatter
@@ -109,8 +109,11 @@ def main():
             qs = [x[0]["simulate_s"] for x in r]
             ms = [x[1]["simulate_s"] for x in r]
             tq, tm = sum(qs), sum(ms)
+            # Where the planar model gave up on a contact (a shape coming down on a block's top, or a
+            # second pusher on a held block): the likeliest places for the two simulators to part.
+            passed = sum("passed through" in (x[0].get("simulator_message") or "") for x in r)
             print(f"{task}: Spearman {spearman([x[0]['cost'] for x in r], [x[1]['cost'] for x in r]):.2f} over {len(r)} "
-                  f"candidates; median final-pose error {statistics.median(x[2] for x in r) * 100:.2f} cm, "
+                  f"candidates ({passed} with a contact quasistatic passed through); median final-pose error {statistics.median(x[2] for x in r) * 100:.2f} cm, "
                   f"{math.degrees(statistics.median(x[3] for x in r)):.1f} deg; simulation per candidate: median "
                   f"{statistics.median(qs) * 1e3:.1f} ms quasistatic, {statistics.median(ms) * 1e3:.1f} ms mujoco; "
                   f"total {tq:.2f} s vs {tm:.2f} s (mujoco / quasistatic = {tm / tq:.1f}x)", flush=True)

@@ -56,6 +56,7 @@ enum class Support { kUniform, kCorners };
 struct QuasistaticOptions {
   int substeps = 4;
   Support support = Support::kUniform;
+  bool line_contacts = true;
   double pusher_friction = 1.0;
   double gravity = 9.81;
   double stabilization_time = 0.02;
@@ -78,6 +79,10 @@ struct QuasistaticOptions {
           "How a slider's weight rests on the plane, which sets its limit surface's c = m_max/f_max: uniform "
           "pressure over the footprint (0.3826 side for a square), or four equal corner supports (c = half the "
           "footprint's diagonal, 0.7071 side: the contact points MuJoCo gives a box resting on a plane).");
+    d.Add("line_contacts", &QuasistaticOptions::line_contacts,
+          "A robot shape lying along a slider's face (within 1 mm of touching over at least 1 cm) carries it "
+          "rigidly while the wrench that takes lies in the friction cones of the line's ends (two sticking "
+          "points); false: it acts at the middle of the overlap as a point contact.");
     d.Add("pusher_friction", &QuasistaticOptions::pusher_friction,
           "Friction coefficient between the robot's shapes and a slider (mujoco's robot_friction); between two "
           "sliders the larger of their frictions.")
@@ -207,7 +212,8 @@ double SegmentRectangleDistance(const V2& a, const V2& b, const V2& h, double* s
 template <class Radius>
 double SegmentRectangle(const V2& a, const V2& b, const V2& h, double radius, double in0, double in1,
                         const Radius& reff, double flat, double* s, V2* q, V2* n, double cutoff = INFINITY,
-                        double* closest = nullptr, V2* q_closest = nullptr) {
+                        double* closest = nullptr, V2* q_closest = nullptr, double* stretch_lo = nullptr,
+                        double* stretch_hi = nullptr) {
   V2 qq, nn;
   auto gap = [&](double t) {
     return PointRectangle(a + t * (b - a), h, &qq, &nn) - (t >= in0 && t <= in1 ? radius : reff(t));
@@ -261,6 +267,7 @@ double SegmentRectangle(const V2& a, const V2& b, const V2& h, double radius, do
     };
     left = edge(best_s, 0.0), right = edge(best_s, 1.0);
   }
+  if (stretch_lo) *stretch_lo = left, *stretch_hi = right;
   *s = 0.5 * (left + right);
   gap(*s);
   *q = qq;
@@ -297,11 +304,12 @@ struct PusherShape {
 };
 
 enum class Mode { kFree, kStick, kSlide };
-constexpr int kJammed = 2;  // SliderMode::side of a jammed stick
+constexpr int kJammed = 2;   // SliderMode::side of a jammed stick
+constexpr int kCarried = 3;  // SliderMode::side of a line contact that carries the slider rigidly
 constexpr double kSlideLimit = 0.05;  // least -n.M e of a sliding contact (see Respond)
 const char* ModeName(Mode m, int side) {
   if (m == Mode::kFree) return "free";
-  if (m == Mode::kStick) return side == kJammed ? "jammed" : "stick";
+  if (m == Mode::kStick) return side == kJammed ? "jammed" : side == kCarried ? "carried" : "stick";
   return side > 0 ? "slide+" : "slide-";
 }
 
@@ -309,7 +317,7 @@ const char* ModeName(Mode m, int side) {
 struct SliderMode {
   Mode mode = Mode::kFree;
   int pusher = -1;   // < shapes: a robot shape; else shapes + slider index
-  int side = 0;      // slide: +1 / -1 (the pusher slips along +t / -t, t = perp(n)); stick: 0, or kJammed
+  int side = 0;      // slide: +1 / -1 (the pusher slips along +t / -t, t = perp(n)); stick: 0, kJammed, kCarried
   int blocked = -1;  // obstacle index or -1
 };
 
@@ -319,10 +327,17 @@ struct Touch {
   V2 q = V2::Zero();  // the contact point on the slider
   V2 n = V2::UnitX(); // outward normal of the slider there (towards the pusher)
   V2 u = V2::Zero();  // the pusher's velocity at the contact
+  // A line contact (a robot shape lying along a face, within kLine of touching over at least kMinLine):
+  // its ends on the slider, and the pusher's planar twist (vx, vy, omega) at the slider's centre.
+  bool line = false;
+  V2 q0 = V2::Zero(), q1 = V2::Zero();
+  Eigen::Vector3d carry = Eigen::Vector3d::Zero();
 };
 
 constexpr double kFar = 0.01;   // m: pairs further apart than this get a cheap lower bound of their gap
 constexpr double kFlat = 1e-5;  // m: contacts this close to the least gap count as one line contact
+constexpr double kLine = 1e-3;     // m: a shape within this of touching along a face can carry the slider
+constexpr double kMinLine = 0.01;  // m: over at least this length
 
 /// Rectangle i (centre, yaw, half extents) against rectangle j: the least gap over each one's edges
 /// against the other; `touch` gets the gap, the point on i (the middle of a line contact) and i's
@@ -675,6 +690,27 @@ Touch Run::ShapeTouch(const double* y, int i, int k, double t) const {
   touch.q = centre + Rotate(yaw, q);
   touch.n = Rotate(yaw, n);
   touch.u = ((1 - param) * va + param * vb).head<2>();
+  // The shape's planar twist, from its ends' velocities (a shape standing upright has none: no line).
+  const V2 a2 = a.head<2>(), d2 = b.head<2>() - a2;
+  if (d2.squaredNorm() > 1e-8) {
+    const V2 va2 = va.head<2>(), vb2 = vb.head<2>();
+    const double omega = Cross(d2, vb2 - va2) / d2.squaredNorm();
+    touch.carry = Eigen::Vector3d(0, 0, omega);
+    touch.carry.head<2>() = va2 + omega * Perp(centre - a2);
+    if (touch.gap < kLine && (lb - la).norm() >= kMinLine) {
+      double lo = 0, hi = 0, w_line = 0;
+      V2 q_line, n_line, q_lo, q_hi, n_lo, n_hi;
+      SegmentRectangle(la, lb, s.half, r, in0, in1, reff, kLine - touch.gap, &w_line, &q_line, &n_line, INFINITY,
+                       nullptr, nullptr, &lo, &hi);
+      PointRectangle(la + lo * (lb - la), s.half, &q_lo, &n_lo);
+      PointRectangle(la + hi * (lb - la), s.half, &q_hi, &n_hi);
+      if ((q_hi - q_lo).norm() >= kMinLine && n_lo.dot(n_hi) > 0.999 && n_lo.dot(n) > 0.999) {
+        touch.line = true;
+        touch.q0 = centre + Rotate(yaw, q_lo);
+        touch.q1 = centre + Rotate(yaw, q_hi);
+      }
+    }
+  }
   // A shape dipping over (or rising from) the slider's top or bottom edge widens (narrows) its
   // cross-section: that closes (opens) the gap as a motion along -n would.
   const double z = a.z() + param * dz;
@@ -734,6 +770,42 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
   M << 1 + r.y() * r.y() / c2, -r.x() * r.y() / c2, -r.x() * r.y() / c2, 1 + r.x() * r.x() / c2;
   auto twist_of = [&](const V2& f) { return Eigen::Vector3d(f.x(), f.y(), Cross(r, f) / c2); };
   const double approach = -n.dot(touch.u);  // the pusher's speed into the slider (at rest)
+  // Carried by a line contact: the slider moves with the pusher's planar twist (two sticking points
+  // fix all three of its coordinates), while the wrench that takes, A^-1 V, lies in the friction
+  // cones of the line's two ends.
+  auto carry = [&](bool* consistent) {
+    Response out;
+    out.mode = Mode::kStick;
+    out.side = kCarried;
+    out.twist = touch.carry;
+    out.twist.head<2>() += n * (touch.gap / o_.stabilization_time);
+    out.g_c = approach;
+    out.pushes = approach > 0;
+    if (consistent) {
+      const Eigen::Vector3d F(out.twist.x(), out.twist.y(), c2 * out.twist.z());
+      Eigen::Matrix<double, 3, 4> W;
+      int k = 0;
+      for (const V2& q : {touch.q0, touch.q1}) {
+        for (int sd : {-1, 1}) {
+          const V2 f = -n + sd * mu * t;
+          W.col(k++) = Eigen::Vector3d(f.x(), f.y(), Cross(q - Centre(y, i), f));
+        }
+      }
+      bool inside = false;  // F = W lambda, lambda >= 0: some three generators hold it
+      for (int skip = 0; skip < 4 && !inside; ++skip) {
+        Eigen::Matrix3d T;
+        for (int c = 0, col = 0; c < 4; ++c) {
+          if (c != skip) T.col(col++) = W.col(c);
+        }
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(T);
+        if (!lu.isInvertible()) continue;
+        const Eigen::Vector3d lambda = lu.solve(F);
+        inside = (lambda.array() >= -1e-12 * lambda.cwiseAbs().maxCoeff()).all();
+      }
+      *consistent = out.pushes && inside;
+    }
+    return out;
+  };
   // Sticking (or jammed: no quasi-static solution on the cone, the pusher carries the slider).
   auto stick = [&](bool jammed, bool* consistent) {
     Response out;
@@ -773,12 +845,17 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
     if (consistent) *consistent = k > 0 && out.g_a >= 0 && denominator >= kSlideLimit;
     return out;
   };
-  if (mode == Mode::kStick) return stick(side == kJammed, nullptr);
+  if (mode == Mode::kStick) return side == kCarried ? carry(nullptr) : stick(side == kJammed, nullptr);
   if (mode == Mode::kSlide) return slide(side, nullptr);
   // Decide: the mode whose force and slip agree.
   if (!(approach > 0)) return Response{};
   bool ok = false;
-  Response out = stick(false, &ok);
+  Response out;
+  if (touch.line && o_.line_contacts) {
+    out = carry(&ok);
+    if (ok) return out;
+  }
+  out = stick(false, &ok);
   if (ok) return out;
   const int first = t.dot(M.ldlt().solve(u)) > 0 ? 1 : -1;
   for (int sd : {first, -first}) {
@@ -918,7 +995,7 @@ void Run::Classify(double t, const double* y, const std::vector<int>& fired) {
         Mode forced = Mode::kFree;
         int side = 0;
         const bool current = old.mode != Mode::kFree && old.pusher == p;
-        const bool jammed = old.mode == Mode::kStick && old.side == kJammed;
+        const bool jammed = old.mode == Mode::kStick && (old.side == kJammed || old.side == kCarried);
         if (current && old.mode == Mode::kStick && !jammed && (hit(i, mode_slot) || hit(i, mode_slot + 1))) {
           forced = Mode::kSlide;
           side = hit(i, mode_slot) ? 1 : -1;

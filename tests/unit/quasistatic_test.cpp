@@ -165,6 +165,53 @@ TEST(Quasistatic, AnEndPushTurnsAThinBarAsTheEllipsoidalLimitSurfaceSays) {
   EXPECT_NEAR(bar.pose.p.y(), dy, 0.03 * std::abs(dy));
 }
 
+// A bar-shaped pusher lying along the face (a capsule across the push, 6 cm of it against the face)
+// is a line contact: while the push's line of action (through the box's centre, for a pure
+// translation) passes between the line's ends, the two sticking ends carry the box rigidly —
+// straight, without turning — however far off-centre the bar's middle is; when the line lies wholly
+// to one side, the box turns (Lynch & Mason's stable pushing). With line_contacts off the bar acts
+// at the middle of the overlap as a point, and the off-centre push turns the box a little.
+TEST(Quasistatic, ALineContactCarriesTheBoxWhileThePushPassesBetweenItsEnds) {
+  constexpr const char* kBar = R"(<robot name="gantry">
+  <link name="base"/>
+  <link name="cart"/>
+  <link name="bar">
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.01" length="0.06"/></geometry></collision>
+  </link>
+  <joint name="x" type="prismatic"><parent link="base"/><child link="cart"/><origin xyz="0 0 0.025" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
+  <joint name="y" type="prismatic"><parent link="cart"/><child link="bar"/><origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
+</robot>)";
+  auto yaw_after = [&](double centre_y, const std::string& options, double* x) {
+    const Eigen::Vector2d from(0.1, centre_y);
+    auto robot = std::make_shared<RobotModel>(RobotModel::FromUrdf(kBar, "gantry"));
+    Scene scene(robot, Pose{}, Eigen::Vector2d(from));
+    Body table;
+    table.name = "table";
+    table.shape = Body::Shape::kPlane;
+    table.friction = 0.5;
+    scene.AddBody(table);
+    scene.AddBody(Box("box", {0.1, 0.1, 0.05}, {0.2, 0}));
+    // The bar (radius 1 cm) meets the face x = 0.15 at x = 0.14, then pushes 0.06 further.
+    const Rollout r = Make(options)->Simulate(scene, Line(from, {1, 0}, 0.1, 10, 0.1), Observation{});
+    EXPECT_EQ(r.status, SimulationStatus::kOk) << r.message;
+    if (x) *x = r.bodies[1].pose.p.x();
+    return Yaw(r.bodies[1]);
+  };
+  double x = 0;
+  // The bar's middle 2 cm off-centre: the line runs from y = -0.01 to 0.05, across the centre line.
+  EXPECT_NEAR(yaw_after(0.02, "{pusher_friction: 0.5}", &x), 0, 1e-9);
+  EXPECT_NEAR(x, 0.2 + (0.2 - 0.14), 1e-4) << "carried at the bar's speed";
+  // As a point 2 cm off it turns the box until the face meets the bar's end, then the point hops
+  // between the ends: nearly straight, not exactly.
+  const double point_yaw = yaw_after(0.02, "{pusher_friction: 0.5, line_contacts: false}", nullptr);
+  EXPECT_LT(point_yaw, -1e-4);
+  EXPECT_GT(point_yaw, -0.01);
+  // The middle 4 cm off: the line from 0.01 to 0.05 lies beside the centre line, the box turns.
+  EXPECT_LT(yaw_after(0.04, "{pusher_friction: 0.5}", nullptr), -0.01);
+}
+
 // A pushed box pushes the next one in line (as a pusher would); a box pushed against a static box
 // (a wall) stops there.
 TEST(Quasistatic, ABoxPushesTheNextAndAWallStopsThem) {
