@@ -350,7 +350,9 @@ bool CostFigure(const fs::path& dir, const std::string& stem, const std::string&
                         " (median over seeds, band 25th-75th percentile)")
        << "\n";
   plot << "set xlabel 'evaluation'\nset ylabel 'best cost so far'\nset grid\nset key top right\n";
-  plot << "set offsets graph 0.02, 0, 0, 0\n";  // a single-evaluation marker clear of the axis
+  // A single-evaluation marker clear of the axis, and the axis from the first evaluation (not the
+  // tic before it: -200 on a 1000-evaluation plot).
+  plot << "set offsets graph 0.02, 0, 0, 0\nset autoscale xfix\n";
   if (positive && hi / lo > 100) plot << "set logscale y\n";
   plot << "plot " << p.str() << "\n";
   return Gnuplot(dir, stem, plot.str());
