@@ -10,6 +10,11 @@ feedback, no stop at the target, so every run evaluates the same program the sam
     /usr/bin/python3 benchmarks/evaluations.py                      # draw_star and push_line
     /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --evals 1000 --repeats 3
     /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --callgrind
+    /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --workers 1 --repeats 3 \
+        --versus run.validate.simulator=simbody --versus run.validate.top_k=5   # what validation costs
+
+`--versus` runs every measurement a second time with those overrides added, alternating the two
+within each repeat, and prints the ratios (CPU of the process tree, attempt wall) side by side.
 
 CPU is the whole process tree's (the host and its sandboxed program workers: resource.RUSAGE_CHILDREN
 around each run). Instructions (callgrind) are the host process only, per evaluation from the
@@ -105,6 +110,8 @@ def main():
     ap.add_argument("--callgrind", action="store_true", help="also count instructions per evaluation (1 worker)")
     ap.add_argument("--mops", default=os.path.join(ROOT, "build", "bin", "mops"))
     ap.add_argument("--set", action="append", default=[], help="an extra override, key=value (repeatable)")
+    ap.add_argument("--versus", action="append", default=[],
+                    help="overrides of a second setting measured beside the first (repeatable)")
     a = ap.parse_args()
     workers = [int(w) for w in a.workers.split(",")]
     print(f"fixed loop (10^7 Python iterations): {fixed_loop_cpu():.3f} s CPU")
@@ -114,23 +121,33 @@ def main():
             evals = a.evals or (300 if task.startswith("push") else 1000)
             transcript = one_reply_transcript(config, tmp)
             by_workers = {}
+            settings = [("", a.set)] + ([(" versus", a.set + a.versus)] if a.versus else [])
             for w in workers:
-                runs = []
+                runs = {name: [] for name, _ in settings}
                 for r in range(a.repeats):
-                    loop = fixed_loop_cpu()
-                    m = run(a.mops, config, overrides(transcript, evals, w, a.set), os.path.join(tmp, f"{task}_{w}_{r}"))
-                    m["loop"] = loop
-                    runs.append(m)
-                runs.sort(key=lambda m: m["attempt_wall"])
-                m = runs[len(runs) // 2]
-                by_workers[w] = m
-                per = m["cpu"] / m["evals"]
-                s = m["seconds_in"]
-                print(f"{task} workers {w}: {m['evals']} evaluations, attempt wall {m['attempt_wall']:.2f} s "
-                      f"(process {m['wall']:.2f} s), CPU {per * 1e3:.2f} ms/evaluation = {per / m['loop']:.4f} of "
-                      f"the fixed loop ({m['loop']:.3f} s), best cost {m['best']:.6g}; in: program "
-                      f"{s['program']:.2f} s, solver {s['solver']:.2f} s, simulator {s['simulator']:.2f} s, "
-                      f"cost {s['cost']:.2f} s")
+                    for name, extra in settings:
+                        loop = fixed_loop_cpu()
+                        m = run(a.mops, config, overrides(transcript, evals, w, extra),
+                                os.path.join(tmp, f"{task}_{w}_{r}{name.strip()}"))
+                        m["loop"] = loop
+                        runs[name].append(m)
+                kept = {}
+                for name, _ in settings:
+                    runs[name].sort(key=lambda m: m["attempt_wall"])
+                    m = kept[name] = runs[name][len(runs[name]) // 2]
+                    per = m["cpu"] / m["evals"]
+                    s = m["seconds_in"]
+                    print(f"{task}{name} workers {w}: {m['evals']} evaluations, attempt wall {m['attempt_wall']:.2f} s "
+                          f"(process {m['wall']:.2f} s), CPU {per * 1e3:.2f} ms/evaluation = {per / m['loop']:.4f} of "
+                          f"the fixed loop ({m['loop']:.3f} s), best cost {m['best']:.6g}; in: program "
+                          f"{s['program']:.2f} s, solver {s['solver']:.2f} s, simulator {s['simulator']:.2f} s, "
+                          f"cost {s['cost']:.2f} s")
+                by_workers[w] = kept[""]
+                if a.versus:
+                    cpu = [v["cpu"] / b["cpu"] for b, v in zip(runs[""], runs[" versus"])]
+                    wall = [v["attempt_wall"] / b["attempt_wall"] for b, v in zip(runs[""], runs[" versus"])]
+                    print(f"{task} workers {w}: versus {' '.join(a.versus)} / without, per repeat: CPU "
+                          f"{', '.join(f'{x:.3f}' for x in cpu)}; attempt wall {', '.join(f'{x:.3f}' for x in wall)}")
             if 1 in by_workers:
                 for w in workers:
                     if w > 1:
