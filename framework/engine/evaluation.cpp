@@ -107,7 +107,7 @@ MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, R
 
 MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const EvaluationFunction& objective,
                         ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch,
-                        const StopCondition& stop) {
+                        const StopCondition& stop, const BatchStop& until) {
   MinimizeResult result;
   const auto start = Clock::now();
   auto t = Clock::now();
@@ -143,6 +143,12 @@ MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, R
       break;
     }
     if (optimizer.Stopped()) break;
+    if (until) {
+      if (std::optional<StopReason> reason = until()) {
+        result.stop_reasons.push_back(std::move(*reason));
+        break;
+      }
+    }
   }
   result.best = optimizer.best();
   result.stop_reasons.insert(result.stop_reasons.begin(), optimizer.stop_reasons().begin(),

@@ -67,7 +67,9 @@ void ProgramSearchOptions::Declare(OptionsDeclaration<ProgramSearchOptions>& d) 
   d.Add("target", &ProgramSearchOptions::target, "Success threshold (null: the task's own target).");
   d.Add("stop_at_target", &ProgramSearchOptions::stop_at_target,
         "Stop an optimisation once it reaches the target; false spends the whole budget (optimiser ablations). "
-        "The feedback loop stops at success either way.");
+        "With a validation stage the target must be met by a validated cost: once the screened best reaches it, "
+        "the top candidates are validated after every batch until one meets it. The feedback loop stops at "
+        "success either way.");
 }
 
 ProgramSearchSettings ProgramSearchOptions::Settings(std::string style, ParameterSource source) const {
@@ -344,17 +346,27 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       problem.lower = params.lower;
       problem.upper = params.upper;
       problem.budget = settings.budget;
-      if (settings.stop_at_target) problem.target = target;
+      // Validated, the verdict is the validation's: the screen's target alone does not stop it.
+      if (settings.stop_at_target && !validator) problem.target = target;
+      bool validated_target = false;
+      const BatchStop until = [&]() -> std::optional<StopReason> {
+        if (!validated_target) return std::nullopt;
+        return StopReason{"validated_target", "a validated candidate met the target " + ShortNumberText(target)};
+      };
       const MinimizeResult r =
           Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
                    [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
                      keep(batch);
                      if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate();
+                     if (validator && settings.stop_at_target && o.best().value <= target) {
+                       validate();  // only the top candidates not validated yet
+                       for (const ValidationRecord& v : attempt.validations) validated_target |= v.validated <= target;
+                     }
                      progress.Update("attempt " + std::to_string(a) + ": " + std::to_string(o.evaluations()) + "/" +
                                      std::to_string(problem.budget) + " evaluations, best " +
                                      ShortNumberText(o.best().value));
                    },
-                   stop);
+                   stop, until);
       progress.Finish();
       attempt.evaluations = r.evaluations;
       for (const StopReason& sr : r.stop_reasons) attempt.stop_reasons.push_back(sr.name);

@@ -211,6 +211,40 @@ TEST_F(MetaLoop, TheValidationStageDecidesTheVerdict) {
   }
 }
 
+// With a validation stage, stopping at the target is the validation's verdict too: the screen
+// reaching the target only starts validating its best candidates (after every batch), and the
+// attempt stops once one of them meets it — at once when the validator agrees with the screen,
+// never when it does not (the whole budget is spent, as without stop_at_target).
+TEST_F(MetaLoop, WithAValidationStageTheTargetIsMetByAValidatedCost) {
+  CopyPresets();
+  dir_.Write("configs/simulator/same.yaml", "plugin: kinematic\n");
+  dir_.Write("configs/simulator/never.yaml", "plugin: kinematic\noptions: {contact_tolerance: 1.0e-9}\n");
+  dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 200));
+  auto run = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--quiet", "run", config.string(), "method.options.max_feedbacks=0",
+                                     "method.options.target=40", "--out", (dir_.path() / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(ReadFile(dir_.path() / name / "result.json"));
+  };
+  const auto plain = run("plain", {});
+  const auto same = run("same", {"run.validate.simulator=same", "run.validate.top_k=2"});
+  const auto never = run("never", {"run.validate.simulator=never", "run.validate.top_k=2"});
+  const std::int64_t stopped = plain["evaluations"].get<std::int64_t>();
+  ASSERT_LT(stopped, 200) << "the screen alone reaches the target early";
+  EXPECT_TRUE(plain["success"].get<bool>());
+  // The same simulator validates: the first batch at the target stops it, as the screen would.
+  EXPECT_EQ(same["evaluations"].get<std::int64_t>(), stopped);
+  EXPECT_TRUE(same["success"].get<bool>());
+  EXPECT_NE(same.dump().find("validated_target"), std::string::npos) << same.dump();
+  // A validator whose pen never touches the board: validated costs never meet it, the budget is spent.
+  EXPECT_EQ(never["evaluations"].get<std::int64_t>(), 200);
+  EXPECT_FALSE(never["success"].get<bool>());
+  EXPECT_GT(never["per_attempt"][0]["validation"]["candidates"].size(), 2u) << "validated after every batch";
+}
+
 // A run whose LLM never answered did not run the method: it ends "failed", with a non-zero exit,
 // and its record says why.
 TEST_F(MetaLoop, ARunWhoseLlmNeverAnsweredFails) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -88,11 +89,15 @@ struct MinimizeResult {
 /// Called after every batch with its records (for progress, logs and evaluations.csv).
 using BatchCallback = std::function<void(const std::vector<Evaluation>& batch, const Optimizer& optimizer)>;
 
-/// Initialize, then ask/evaluate/tell until the optimiser stops or `stop` fires (checked between
-/// batches; the stop reason is then "stopped").
+/// Asked after every batch's callback: a reason to end the search there (the caller's own
+/// criterion, e.g. a validated candidate met the target), or nothing to go on.
+using BatchStop = std::function<std::optional<StopReason>()>;
+
+/// Initialize, then ask/evaluate/tell until the optimiser stops, `stop` fires (checked between
+/// batches; the stop reason is then "stopped") or `until` gives a reason.
 MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const EvaluationFunction& evaluate,
                         ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {},
-                        const StopCondition& stop = {});
+                        const StopCondition& stop = {}, const BatchStop& until = {});
 /// The same for a plain objective.
 MinimizeResult Minimize(Optimizer& optimizer, const OptimizerProblem& problem, Rng rng, const ObjectiveFunction& objective,
                         ParallelEvaluator& evaluator, double penalty, const BatchCallback& on_batch = {},
