@@ -14,17 +14,19 @@
 namespace mops {
 namespace {
 
-constexpr const char* kGantry = R"(<robot name="gantry">
+// A gantry robot whose last link carries `collision` (a vertical finger by default).
+std::string Gantry(const std::string& collision =
+                       R"(<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.01" length="0.04"/></geometry></collision>)") {
+  return R"(<robot name="gantry">
   <link name="base"/>
   <link name="cart"/>
-  <link name="finger">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.01" length="0.04"/></geometry></collision>
-  </link>
+  <link name="finger">)" + collision + R"(</link>
   <joint name="x" type="prismatic"><parent link="base"/><child link="cart"/><origin xyz="0 0 0.025" rpy="0 0 0"/>
     <axis xyz="1 0 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
   <joint name="y" type="prismatic"><parent link="cart"/><child link="finger"/><origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
 </robot>)";
+}
 
 PluginPtr<Simulator> Make(const std::string& yaml = "{}") {
   const ConfigNode options = ParseYaml(yaml, "test");
@@ -42,9 +44,9 @@ Body Box(const std::string& name, Eigen::Vector3d size, Eigen::Vector2d xy, doub
   return b;
 }
 
-// A table plane at z 0, the finger starting at `from`.
-Scene Table(const Eigen::Vector2d& from) {
-  auto robot = std::make_shared<RobotModel>(RobotModel::FromUrdf(kGantry, "gantry"));
+// A table plane at z 0, the gantry's finger (or `urdf`'s) starting at `from`.
+Scene Table(const Eigen::Vector2d& from, const std::string& urdf = Gantry()) {
+  auto robot = std::make_shared<RobotModel>(RobotModel::FromUrdf(urdf, "gantry"));
   Scene scene(robot, Pose{}, Eigen::Vector2d(from));
   Body table;
   table.name = "table";
@@ -172,26 +174,11 @@ TEST(Quasistatic, AnEndPushTurnsAThinBarAsTheEllipsoidalLimitSurfaceSays) {
 // to one side, the box turns (Lynch & Mason's stable pushing). With line_contacts off the bar acts
 // at the middle of the overlap as a point, and the off-centre push turns the box a little.
 TEST(Quasistatic, ALineContactCarriesTheBoxWhileThePushPassesBetweenItsEnds) {
-  constexpr const char* kBar = R"(<robot name="gantry">
-  <link name="base"/>
-  <link name="cart"/>
-  <link name="bar">
-    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.01" length="0.06"/></geometry></collision>
-  </link>
-  <joint name="x" type="prismatic"><parent link="base"/><child link="cart"/><origin xyz="0 0 0.025" rpy="0 0 0"/>
-    <axis xyz="1 0 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
-  <joint name="y" type="prismatic"><parent link="cart"/><child link="bar"/><origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="100"/></joint>
-</robot>)";
+  const std::string bar = Gantry(
+      R"(<collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.01" length="0.06"/></geometry></collision>)");
   auto yaw_after = [&](double centre_y, const std::string& options, double* x) {
     const Eigen::Vector2d from(0.1, centre_y);
-    auto robot = std::make_shared<RobotModel>(RobotModel::FromUrdf(kBar, "gantry"));
-    Scene scene(robot, Pose{}, Eigen::Vector2d(from));
-    Body table;
-    table.name = "table";
-    table.shape = Body::Shape::kPlane;
-    table.friction = 0.5;
-    scene.AddBody(table);
+    Scene scene = Table(from, bar);
     scene.AddBody(Box("box", {0.1, 0.1, 0.05}, {0.2, 0}));
     // The bar (radius 1 cm) meets the face x = 0.15 at x = 0.14, then pushes 0.06 further.
     const Rollout r = Make(options)->Simulate(scene, Line(from, {1, 0}, 0.1, 10, 0.1), Observation{});
