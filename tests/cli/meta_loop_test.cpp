@@ -220,7 +220,7 @@ TEST_F(MetaLoop, WithAValidationStageTheTargetIsMetByAValidatedCost) {
   dir_.Write("configs/simulator/same.yaml", "plugin: kinematic\n");
   dir_.Write("configs/simulator/never.yaml", "plugin: kinematic\noptions: {contact_tolerance: 1.0e-9}\n");
   dir_.Write("t/replies.yaml", "replies:\n  - |\n" + kStar);
-  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 200));
+  const fs::path config = dir_.Write("configs/experiments/e.yaml", Experiment("mops", "../../t/replies.yaml", 80));
   auto run = [&](const std::string& name, std::vector<std::string> extra) {
     std::vector<std::string> args = {"--quiet", "run", config.string(), "method.options.max_feedbacks=0",
                                      "method.options.target=40", "--out", (dir_.path() / name).string()};
@@ -233,14 +233,14 @@ TEST_F(MetaLoop, WithAValidationStageTheTargetIsMetByAValidatedCost) {
   const auto same = run("same", {"run.validate.simulator=same", "run.validate.top_k=2"});
   const auto never = run("never", {"run.validate.simulator=never", "run.validate.top_k=2"});
   const std::int64_t stopped = plain["evaluations"].get<std::int64_t>();
-  ASSERT_LT(stopped, 200) << "the screen alone reaches the target early";
+  ASSERT_LT(stopped, 80) << "the screen alone reaches the target early";
   EXPECT_TRUE(plain["success"].get<bool>());
   // The same simulator validates: the first batch at the target stops it, as the screen would.
   EXPECT_EQ(same["evaluations"].get<std::int64_t>(), stopped);
   EXPECT_TRUE(same["success"].get<bool>());
   EXPECT_NE(same.dump().find("validated_target"), std::string::npos) << same.dump();
   // A validator whose pen never touches the board: validated costs never meet it, the budget is spent.
-  EXPECT_EQ(never["evaluations"].get<std::int64_t>(), 200);
+  EXPECT_EQ(never["evaluations"].get<std::int64_t>(), 80);
   EXPECT_FALSE(never["success"].get<bool>());
   EXPECT_GT(never["per_attempt"][0]["validation"]["candidates"].size(), 2u) << "validated after every batch";
 }
