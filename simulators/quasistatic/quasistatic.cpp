@@ -697,7 +697,7 @@ Touch Run::ShapeTouch(const double* y, int i, int k, double t) const {
     const double omega = Cross(d2, vb2 - va2) / d2.squaredNorm();
     touch.carry = Eigen::Vector3d(0, 0, omega);
     touch.carry.head<2>() = va2 + omega * Perp(centre - a2);
-    if (touch.gap < kLine && (lb - la).norm() >= kMinLine) {
+    if (o_.line_contacts && touch.gap < kLine && (lb - la).norm() >= kMinLine) {
       double lo = 0, hi = 0, w_line = 0;
       V2 q_line, n_line, q_lo, q_hi, n_lo, n_hi;
       SegmentRectangle(la, lb, s.half, r, in0, in1, reff, kLine - touch.gap, &w_line, &q_line, &n_line, INFINITY,
@@ -851,7 +851,7 @@ Response Run::Respond(const double* y, int i, const Touch& touch, double mu, Mod
   if (!(approach > 0)) return Response{};
   bool ok = false;
   Response out;
-  if (touch.line && o_.line_contacts) {
+  if (touch.line) {  // found only with line_contacts on
     out = carry(&ok);
     if (ok) return out;
   }

@@ -49,8 +49,8 @@ struct SimbodyOptions {
     d.Add("accuracy", &SimbodyOptions::accuracy, "Runge-Kutta-Merson's relative accuracy.").InRange(1e-10, 1);
     d.Add("max_step", &SimbodyOptions::max_step,
           "Largest integration step (s). The contacts are spheres on half-spaces, which no step can pass "
-          "over; the error control resolves their onset (0.02: the star's simbody cost within 0.03 % of 5 ms, "
-          "36 % less CPU).")
+          "over; the error control resolves their onset (0.02 against 5 ms: costs within 0.03 %, a third less CPU; "
+          "simulators/simbody/README.md).")
         .Above(0);
     d.Add("servo", &SimbodyOptions::servo,
           "computed_torque: tau = M(q) (a_ref + w^2 e + 2 zeta w e') + c(q, v) - g(q), the reference's "
