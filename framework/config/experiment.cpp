@@ -400,6 +400,11 @@ void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
         "Also validate the best candidates after every this many batches (optimiser generations); 0: only at "
         "the end of each attempt. A candidate is validated once.")
       .InRange(0, 1000000);
+  d.Add("fallback_after", &ValidateSettings::fallback_after,
+        "When this many validation rounds refute the screen (its best meets the target, no validated candidate "
+        "does), the optimiser starts again at the best validated candidate and spends the rest of the attempt's "
+        "budget in the validation simulator. 0: never (the screen decides every candidate to the end).")
+      .InRange(0, 1000000);
 }
 
 void ScreenSettings::Declare(OptionsDeclaration<ScreenSettings>& d) {

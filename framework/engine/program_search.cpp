@@ -301,8 +301,10 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
                                    std::make_move_iterator(records.end()));
       attempt.validate_s += Since(t0);
     };
-    auto keep = [&](const std::vector<Evaluation>& batch) {
-      if (validator) rank(batch);
+    // `stage` "screen": the optimiser's evaluations in the screening simulator; "fallback": its
+    // evaluations in the validation simulator after the screen was refuted (not ranked again).
+    auto keep = [&](const std::vector<Evaluation>& batch, std::string_view stage = "screen") {
+      if (validator && stage == "screen") rank(batch);
       if (run.warm_start) {
         anchors.clear();
         bool best_in_batch = false;
@@ -317,7 +319,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         }
         if (best_anchor.solutions && !best_in_batch) anchors.push_back(best_anchor);
       }
-      record.AppendEvaluations(a, batch);
+      record.AppendEvaluations(a, batch, stage);
       for (const Evaluation& r : batch) {
         attempt.costs.push_back(r.value);
         attempt.program_s += r.program_s;
@@ -349,19 +351,32 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       // Validated, the verdict is the validation's: the screen's target alone does not stop it.
       if (settings.stop_at_target && !validator) problem.target = target;
       bool validated_target = false;
+      int refuted = 0;  // validation rounds in which the screen's best met the target and no validated one did
       const BatchStop until = [&]() -> std::optional<StopReason> {
-        if (!validated_target) return std::nullopt;
-        return StopReason{"validated_target", "a validated candidate met the target " + ShortNumberText(target)};
+        if (validated_target) {
+          return StopReason{"validated_target", "a validated candidate met the target " + ShortNumberText(target)};
+        }
+        if (run.validate.fallback_after > 0 && refuted >= run.validate.fallback_after) {
+          return StopReason{"screen_refuted", std::to_string(refuted) +
+                                                  " validation rounds refuted the screen's candidates that met the target"};
+        }
+        return std::nullopt;
+      };
+      // One validation round after a batch; counts it when it refutes the screen's verdict.
+      auto validate_round = [&](const Optimizer& o) {
+        const std::size_t before = attempt.validations.size();
+        validate();
+        if (attempt.validations.size() == before) return;
+        for (const ValidationRecord& v : attempt.validations) validated_target |= v.validated <= target;
+        if (!validated_target && o.best().value <= target) ++refuted;
       };
       const MinimizeResult r =
           Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
                    [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
                      keep(batch);
-                     if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate();
-                     if (validator && settings.stop_at_target && o.best().value <= target) {
-                       validate();  // only the top candidates not validated yet
-                       for (const ValidationRecord& v : attempt.validations) validated_target |= v.validated <= target;
-                     }
+                     if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate_round(o);
+                     // Only the top candidates not validated yet.
+                     if (validator && settings.stop_at_target && o.best().value <= target) validate_round(o);
                      progress.Update("attempt " + std::to_string(a) + ": " + std::to_string(o.evaluations()) + "/" +
                                      std::to_string(problem.budget) + " evaluations, best " +
                                      ShortNumberText(o.best().value));
@@ -372,11 +387,58 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       for (const StopReason& sr : r.stop_reasons) attempt.stop_reasons.push_back(sr.name);
       best = r.best_evaluation;
       evaluated = r.has_best;
+      const bool refuted_screen = std::any_of(r.stop_reasons.begin(), r.stop_reasons.end(),
+                                              [](const StopReason& sr) { return sr.name == "screen_refuted"; });
+      if (refuted_screen && r.evaluations < problem.budget) {
+        // The fallback: the screen's verdict was refuted, so the rest of the budget is spent where the
+        // verdict is made. A fresh optimiser starts at the best validated candidate; its evaluations
+        // keep their global numbers after the screen's and start from the screen's solutions.
+        const ValidationRecord* start_at = nullptr;
+        for (const ValidationRecord& v : attempt.validations) {
+          if (start_at == nullptr || v.validated < start_at->validated) start_at = &v;
+        }
+        for (const Evaluation& v : validated_evaluations) {
+          if (start_at != nullptr && v.index == start_at->index) problem.x0 = v.x;
+        }
+        LogInfo("attempt " + std::to_string(a) + ": the validation simulator refuted the screen " +
+                std::to_string(refuted) + " times; the remaining " + std::to_string(problem.budget - r.evaluations) +
+                " evaluations are spent in it, from the best validated candidate (" +
+                ShortNumberText(start_at != nullptr ? start_at->validated : NAN) + ")");
+        attempt.fallback_at = r.evaluations;
+        const std::int64_t offset = r.evaluations;
+        problem.budget -= r.evaluations;
+        problem.target = settings.stop_at_target ? std::optional<double>(target) : std::nullopt;
+        PluginPtr<Optimizer> second = context.Create<Optimizer>();
+        const EvaluationFunction evaluate_validated = [&](const std::vector<double>& x, std::int64_t) {
+          return evaluate_in(validation_pipeline, x, NearestFirst(anchors, x));
+        };
+        const MinimizeResult f = Minimize(
+            *second, problem, root.Derive(static_cast<std::uint64_t>(a)).Derive("fallback"), evaluate_validated,
+            evaluator, run.penalty,
+            [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
+              std::vector<Evaluation> numbered = batch;
+              for (Evaluation& e : numbered) e.index += offset;
+              keep(numbered, "fallback");
+              progress.Update("attempt " + std::to_string(a) + ", in the validation simulator: " +
+                              std::to_string(o.evaluations()) + "/" + std::to_string(problem.budget) +
+                              " evaluations, best " + ShortNumberText(o.best().value));
+            },
+            stop);
+        progress.Finish();
+        attempt.fallback_evaluations = f.evaluations;
+        attempt.evaluations += f.evaluations;
+        for (const StopReason& sr : f.stop_reasons) attempt.stop_reasons.push_back(sr.name);
+        if (f.has_best) {
+          Evaluation found = f.best_evaluation;
+          found.index += offset;
+          validated_evaluations.push_back(std::move(found));
+        }
+      }
     }
     if (validator && evaluated) {
       // The validated verdict replaces the screened one: the best validated candidate is the
-      // attempt's best (its cost, outcome and picture).
-      validate();
+      // attempt's best (its cost, outcome and picture). After a fallback the screen's ranking is stale.
+      if (attempt.fallback_at < 0) validate();
       const Evaluation* chosen = nullptr;
       for (const Evaluation& v : validated_evaluations) {
         if (chosen == nullptr || v.value < chosen->value) chosen = &v;
@@ -469,6 +531,9 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       o["validation"] = {{"screened_best_cost", std::isfinite(at.screened_best_cost) ? json(at.screened_best_cost) : json(nullptr)},
                          {"wall_s", at.validate_s},
                          {"candidates", candidates}};
+      o["validation"]["fallback"] = at.fallback_at < 0 ? json(nullptr)
+                                                       : json{{"after_evaluations", at.fallback_at},
+                                                              {"evaluations", at.fallback_evaluations}};
     }
     per_attempt.push_back(o);
   }
@@ -483,6 +548,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
           {"plugin", experiment.validation_simulator->name},
           {"top_k", run.validate.top_k},
           {"every", run.validate.every},
+          {"fallback_after", run.validate.fallback_after},
           {"screened_cost", std::isfinite(screened) ? json(screened) : json(nullptr)},
           {"validated_cost", best && std::isfinite(best->best_cost) ? json(best->best_cost) : json(nullptr)}}}};
     result.extra_json = validation.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -471,7 +471,7 @@ std::string Fact(const std::string& name, const std::string& value_html) {
 // The rows of evaluations.csv that a run page draws: per attempt, in file order.
 struct EvaluationRow {
   double index = 0, cost = NAN;
-  bool ok = true, validate = false;
+  bool ok = true, validate = false, fallback = false;  // stage "validate" / "fallback"
 };
 
 std::map<int, std::vector<EvaluationRow>> ReadEvaluations(const fs::path& csv, std::size_t max_rows = 2'000'000) {
@@ -493,6 +493,7 @@ std::map<int, std::vector<EvaluationRow>> ReadEvaluations(const fs::path& csv, s
     if (index < fields.size()) r.index = std::strtod(fields[index].c_str(), nullptr);
     if (ok < fields.size()) r.ok = fields[ok] != "0";
     if (stage < fields.size()) r.validate = fields[stage] == "validate";
+    if (stage < fields.size()) r.fallback = fields[stage] == "fallback";
     const int a = attempt < fields.size() ? std::atoi(fields[attempt].c_str()) : 0;
     rows[a].push_back(r);
   }
@@ -501,13 +502,15 @@ std::map<int, std::vector<EvaluationRow>> ReadEvaluations(const fs::path& csv, s
 
 std::string CostChart(const std::vector<EvaluationRow>& rows, std::optional<double> target, const std::string& title) {
   html::Series ok{"cost", "#1f77b4", false, {}, {}}, failed{"failed", "#d62728", false, {}, {}},
-      best{"best so far", "#ff7f0e", true, {}, {}}, validated{"validated", "#9467bd", false, {}, {}};
+      best{"best so far", "#ff7f0e", true, {}, {}}, validated{"validated", "#9467bd", false, {}, {}},
+      fallback{"in the validation simulator", "#8c564b", false, {}, {}};
   double b = INFINITY;
   for (const EvaluationRow& r : rows) {
     const double x = r.index + 1;
-    if (r.validate) {
-      validated.x.push_back(x);
-      validated.y.push_back(r.cost);
+    if (r.validate || r.fallback) {
+      html::Series& s = r.validate ? validated : fallback;
+      s.x.push_back(x);
+      s.y.push_back(r.cost);
       continue;
     }
     html::Series& s = r.ok ? ok : failed;
@@ -532,7 +535,7 @@ std::string CostChart(const std::vector<EvaluationRow>& rows, std::optional<doub
   c.x_label = "evaluation";
   c.y_label = "cost";
   c.target = target;
-  for (html::Series* s : {&ok, &failed, &validated, &best}) {
+  for (html::Series* s : {&ok, &failed, &validated, &fallback, &best}) {
     if (!s->x.empty()) c.series.push_back(*s);
   }
   return html::Svg(c);

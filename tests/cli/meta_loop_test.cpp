@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -240,9 +241,37 @@ TEST_F(MetaLoop, WithAValidationStageTheTargetIsMetByAValidatedCost) {
   EXPECT_TRUE(same["success"].get<bool>());
   EXPECT_NE(same.dump().find("validated_target"), std::string::npos) << same.dump();
   // A validator whose pen never touches the board: validated costs never meet it, the budget is spent.
+  // Screening to the end (no fallback), the top candidates are validated after every batch.
+  const auto kept = run("kept", {"run.validate.simulator=never", "run.validate.top_k=2", "run.validate.fallback_after=0"});
+  EXPECT_EQ(kept["evaluations"].get<std::int64_t>(), 80);
+  EXPECT_FALSE(kept["success"].get<bool>());
+  EXPECT_GT(kept["per_attempt"][0]["validation"]["candidates"].size(), 2u) << "validated after every batch";
+  EXPECT_TRUE(kept["per_attempt"][0]["validation"]["fallback"].is_null());
+  // With the default fallback, three refuting rounds hand the rest of the budget to the validator:
+  // a fresh optimiser whose evaluations are numbered after the screen's, rows of stage "fallback".
   EXPECT_EQ(never["evaluations"].get<std::int64_t>(), 80);
   EXPECT_FALSE(never["success"].get<bool>());
-  EXPECT_GT(never["per_attempt"][0]["validation"]["candidates"].size(), 2u) << "validated after every batch";
+  const auto& attempt = never["per_attempt"][0];
+  ASSERT_FALSE(attempt["validation"]["fallback"].is_null()) << attempt.dump();
+  const std::int64_t at = attempt["validation"]["fallback"]["after_evaluations"].get<std::int64_t>();
+  EXPECT_LT(at, 80);
+  EXPECT_EQ(attempt["validation"]["fallback"]["evaluations"].get<std::int64_t>(), 80 - at);
+  EXPECT_NE(attempt["stop_reasons"].dump().find("screen_refuted"), std::string::npos) << attempt.dump();
+  EXPECT_LT(attempt["validation"]["candidates"].size(), kept["per_attempt"][0]["validation"]["candidates"].size());
+  std::set<std::int64_t> screened, fallback;
+  std::ifstream csv(dir_.path() / "never" / "evaluations.csv", std::ios::binary);
+  std::vector<std::string> f;
+  ASSERT_TRUE(ReadCsvRecord(csv, &f));
+  ASSERT_TRUE(f.size() > 2 && f[1] == "index" && f.back() == "stage");
+  while (ReadCsvRecord(csv, &f)) {
+    if (f.back() == "screen") screened.insert(std::stoll(f[1]));
+    if (f.back() == "fallback") fallback.insert(std::stoll(f[1]));
+  }
+  EXPECT_EQ(static_cast<std::int64_t>(screened.size()), at);
+  EXPECT_EQ(static_cast<std::int64_t>(fallback.size()), 80 - at);
+  ASSERT_FALSE(fallback.empty());
+  EXPECT_EQ(*fallback.begin(), at) << "numbered after the screen's";
+  EXPECT_EQ(*fallback.rbegin(), 79);
 }
 
 // A run whose LLM never answered did not run the method: it ends "failed", with a non-zero exit,

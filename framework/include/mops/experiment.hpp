@@ -76,6 +76,9 @@ struct ValidateSettings {
   std::string simulator;  ///< a preset of configs/simulator; "" = no validation
   int top_k = 3;          ///< distinct best candidates (by the screening cost) validated per attempt
   int every = 0;          ///< also after every this many batches (0: at the end of each attempt only)
+  /// Validation rounds that refute the screen (its best meets the target, no validated candidate
+  /// does) before the attempt's remaining budget is spent in the validation simulator; 0: never.
+  int fallback_after = 3;
   static void Declare(OptionsDeclaration<ValidateSettings>& d);
 };
 

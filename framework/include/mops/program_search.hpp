@@ -94,6 +94,9 @@ struct AttemptSummary {
   std::vector<ValidationRecord> validations;  ///< the validation stage's candidates, in order
   double screened_best_cost = NAN;            ///< with validation: the best's screening cost
   double validate_s = 0;                      ///< wall time of the validation stage
+  /// With a fallback: the screened evaluations before it (-1: the screen decided to the end) and
+  /// the evaluations in the validation simulator after it.
+  std::int64_t fallback_at = -1, fallback_evaluations = 0;
   std::string program;   ///< the code extracted from the reply ("" when it had none)
   std::string feedback;  ///< the message sent to the LLM after this attempt ("" when none)
   std::string picture;   ///< the picture of its best outcome in the run directory ("" when none)

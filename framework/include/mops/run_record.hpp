@@ -111,7 +111,8 @@ class RunRecord {
   /// Appends one row per evaluation (every number with full precision, timings in seconds), and
   /// flushes, so a killed run keeps what it evaluated.
   /// `stage`: "screen" for the optimiser's evaluations, "validate" for the validation stage's
-  /// re-evaluations (same index as the candidate they validate).
+  /// re-evaluations (same index as the candidate they validate), "fallback" for the optimiser's
+  /// evaluations in the validation simulator after the screen was refuted.
   void AppendEvaluations(int attempt, const std::vector<Evaluation>& batch, std::string_view stage = "screen");
   /// Writes result.json; its text is also run.json's summary when the run finishes.
   void WriteResult(const RunResult& result);
