@@ -10,9 +10,15 @@ its tracking error and peak pen force. Then Spearman's rank correlation of the c
 per plan each way, and a log-log scatter figure (gnuplot) in --out.
 
     /usr/bin/python3 benchmarks/fidelity_draw.py [--n 5] [--sigma 0.01] [--out fidelity_draw]
-        [--simbody-options "{servo_frequency: 30}"]
+        [--preset simbody] [--simbody-options "{servo_frequency: 30}"] [--runs RUN_DIR ...]
+
+simbody's options are those of configs/simulator/<--preset>.yaml (the felt-tip `simbody`, or
+`simbody_hard`), then --simbody-options on top. With --runs, the candidates are instead the --n best
+distinct candidates (by the screening cost) of each run directory, with that run's program (the
+attempt that found its best): e.g. the runs of `mops run configs/experiments/draw_<task>.yaml`.
 """
 import argparse
+import csv
 import json
 import os
 import random
@@ -131,35 +137,84 @@ def scatter(directory, name, series, xlabel, ylabel, title):
     print(f"figure: {png}")
 
 
+def preset_options(name, extra):
+    with open(os.path.join(ROOT, "configs", "simulator", f"{name}.yaml")) as f:
+        preset = yaml.safe_load(f)
+    if preset.get("plugin") != "simbody":
+        sys.exit(f"configs/simulator/{name}.yaml: plugin is {preset.get('plugin')!r}, not simbody")
+    options = dict(preset.get("options") or {})
+    if extra:
+        options.update(yaml.safe_load(extra) or {})
+    return json.dumps(options) if options else ""
+
+
+def run_candidates(run, n, directory):
+    """The run's task, its best attempt's program (written as a reply) and its n best distinct
+    screened candidates' parameters, best first."""
+    with open(os.path.join(run, "result.json")) as f:
+        result = json.load(f)
+    attempt = result["per_attempt"][result["best_attempt"] - 1]
+    program = os.path.join(directory, f"run{len(os.listdir(directory))}.md")
+    with open(program, "w") as f:
+        f.write("```python\n" + attempt["program"] + "\n```\n")
+    rows = []
+    with open(os.path.join(run, "evaluations.csv"), newline="") as f:
+        for r in csv.DictReader(f):
+            if int(r["attempt"]) == result["best_attempt"] and r.get("stage", "screen") == "screen" and r["ok"] == "1":
+                rows.append((float(r["cost"]), int(r["index"]), r["params"]))
+    rows.sort()
+    chosen, seen = [], set()
+    for cost, index, params in rows:
+        if params in seen:
+            continue
+        seen.add(params)
+        chosen.append([float(v) for v in params.split(";")])
+        if len(chosen) == n:
+            break
+    return result["task"], program, chosen
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=5, help="candidates per task (the first is the initial guess)")
     ap.add_argument("--sigma", type=float, default=0.01)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="fidelity_draw")
-    ap.add_argument("--simbody-options", default="", help="inline YAML map of simbody's options")
+    ap.add_argument("--preset", default="simbody", help="the configs/simulator preset whose options simbody takes")
+    ap.add_argument("--simbody-options", default="", help="inline YAML map of simbody's options, over the preset's")
+    ap.add_argument("--runs", nargs="*", default=[], help="run directories: their best candidates instead")
     ap.add_argument("--mops", default=os.path.join(ROOT, "build", "bin", "mops"))
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rng = random.Random(a.seed)
+    options = preset_options(a.preset, a.simbody_options)
+    print(f"simbody options: {options or '{}'}")
     rows = []
+    tasks = []
     with tempfile.TemporaryDirectory() as tmp:
-        for task in TASKS:
-            program = reply_file(task, tmp)
-            x0 = initial_guess(a.mops, program)
+        if a.runs:
+            work = [run_candidates(run, a.n, tmp) for run in a.runs]
+        else:
+            work = []
+            for task in TASKS:
+                program = reply_file(task, tmp)
+                x0 = initial_guess(a.mops, program)
+                work.append((task, program, [x0 if c == 0 else [v + rng.gauss(0, a.sigma) for v in x0] for c in range(a.n)]))
+        for task, program, candidates in work:
+            if task not in tasks:
+                tasks.append(task)
             kin, sb = [], []
-            for c in range(a.n):
-                x = x0 if c == 0 else [v + rng.gauss(0, a.sigma) for v in x0]
+            for c, x in enumerate(candidates):
                 k = evaluate(a.mops, program, task, x, "kinematic", "", tmp)
-                s = evaluate(a.mops, program, task, x, "simbody", a.simbody_options, tmp)
+                s = evaluate(a.mops, program, task, x, "simbody", options, tmp)
                 kin.append(k["cost"])
                 sb.append(s["cost"])
                 rows.append((task, c, k, s))
                 print(f"{task} #{c}: kinematic {k['cost']:.4g}, simbody {s['cost']:.4g}, strokes {deviation(k['outcome'], s['outcome'])}, "
                       f"torque margin {1 - s['peak_torque_ratio']:.2f}, tracking error {s['max_tracking_error'] * 1e3:.2f} mrad, "
                       f"peak pen force {s['peak_contact_force']:.3g} N, CPU {k['cpu']:.2f} s vs {s['cpu']:.2f} s", flush=True)
-            print(f"{task}: Spearman rank correlation of the costs {spearman(kin, sb):.2f} over {a.n} candidates")
-    scatter(a.out, "fidelity_draw", {task: [(k["cost"], s["cost"]) for t, c, k, s in rows if t == task] for task in TASKS},
+            print(f"{task}: Spearman rank correlation of the costs {spearman(kin, sb):.2f} over {len(candidates)} candidates")
+    scatter(a.out, "fidelity_draw", {task: [(k["cost"], s["cost"]) for t, c, k, s in rows if t == task] for task in tasks},
             "kinematic cost", "simbody cost", "the same candidates in both simulators")
 
 if __name__ == "__main__":

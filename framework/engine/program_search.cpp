@@ -59,6 +59,34 @@ std::vector<const SegmentSolutions*> NearestFirst(const std::vector<WarmAnchor>&
 
 }  // namespace
 
+double ScreenRankCorrelation(const std::vector<ValidationRecord>& records) {
+  auto ranks = [&](double ValidationRecord::*field) {
+    std::vector<std::size_t> order(records.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t p, std::size_t q) { return records[p].*field < records[q].*field; });
+    std::vector<double> r(records.size());
+    for (std::size_t i = 0; i < order.size();) {
+      std::size_t j = i;
+      while (j + 1 < order.size() && records[order[j + 1]].*field == records[order[i]].*field) ++j;
+      for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j);
+      i = j + 1;
+    }
+    return r;
+  };
+  const std::vector<double> a = ranks(&ValidationRecord::screened), b = ranks(&ValidationRecord::validated);
+  const double n = static_cast<double>(records.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double cov = 0, va = 0, vb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    cov += (a[i] - ma) * (b[i] - mb);
+    va += (a[i] - ma) * (a[i] - ma);
+    vb += (b[i] - mb) * (b[i] - mb);
+  }
+  return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : NAN;
+}
+
 void ProgramSearchOptions::Declare(OptionsDeclaration<ProgramSearchOptions>& d) {
   d.Add("budget", &ProgramSearchOptions::budget, "Evaluations per optimisation (per attempt).").InRange(1, 1e12);
   d.Add("max_feedbacks", &ProgramSearchOptions::max_feedbacks,
@@ -352,23 +380,34 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       if (settings.stop_at_target && !validator) problem.target = target;
       bool validated_target = false;
       int refuted = 0;  // validation rounds in which the screen's best met the target and no validated one did
+      bool fall_back = false;
       const BatchStop until = [&]() -> std::optional<StopReason> {
         if (validated_target) {
           return StopReason{"validated_target", "a validated candidate met the target " + ShortNumberText(target)};
         }
-        if (run.validate.fallback_after > 0 && refuted >= run.validate.fallback_after) {
+        if (fall_back) {
           return StopReason{"screen_refuted", std::to_string(refuted) +
-                                                  " validation rounds refuted the screen's candidates that met the target"};
+                                                  " validation rounds refuted the screen's candidates that met the target, "
+                                                  "and the screen misranks the validated ones"};
         }
         return std::nullopt;
       };
-      // One validation round after a batch; counts it when it refutes the screen's verdict.
+      // One validation round after a batch; counts it when it refutes the screen's verdict, and
+      // decides the fallback when the screen also ranks the validated candidates wrongly.
       auto validate_round = [&](const Optimizer& o) {
         const std::size_t before = attempt.validations.size();
         validate();
         if (attempt.validations.size() == before) return;
         for (const ValidationRecord& v : attempt.validations) validated_target |= v.validated <= target;
-        if (!validated_target && o.best().value <= target) ++refuted;
+        if (validated_target || o.best().value > target) return;
+        ++refuted;
+        if (run.validate.fallback_after == 0 || refuted < run.validate.fallback_after) return;
+        const double rho = ScreenRankCorrelation(attempt.validations);
+        fall_back = !(rho >= run.validate.fallback_correlation);
+        LogInfo("attempt " + std::to_string(a) + ": validation round " + std::to_string(refuted) +
+                " refuted the screen; rank correlation of the validated candidates " + ShortNumberText(rho) +
+                (fall_back ? ": falling back to the validation simulator" : ": the screen goes on"));
+        attempt.screen_correlation = rho;
       };
       const MinimizeResult r =
           Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
@@ -531,6 +570,8 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       o["validation"] = {{"screened_best_cost", std::isfinite(at.screened_best_cost) ? json(at.screened_best_cost) : json(nullptr)},
                          {"wall_s", at.validate_s},
                          {"candidates", candidates}};
+      o["validation"]["screen_rank_correlation"] =
+          std::isfinite(at.screen_correlation) ? json(at.screen_correlation) : json(nullptr);
       o["validation"]["fallback"] = at.fallback_at < 0 ? json(nullptr)
                                                        : json{{"after_evaluations", at.fallback_at},
                                                               {"evaluations", at.fallback_evaluations}};
@@ -549,6 +590,7 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
           {"top_k", run.validate.top_k},
           {"every", run.validate.every},
           {"fallback_after", run.validate.fallback_after},
+          {"fallback_correlation", run.validate.fallback_correlation},
           {"screened_cost", std::isfinite(screened) ? json(screened) : json(nullptr)},
           {"validated_cost", best && std::isfinite(best->best_cost) ? json(best->best_cost) : json(nullptr)}}}};
     result.extra_json = validation.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -2,6 +2,8 @@
 // shared options make.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mops/draw/outcome.hpp"
 #include "mops/environment.hpp"
 #include "mops/program_search.hpp"
@@ -62,6 +64,25 @@ TEST(ProgramSearchOptions, MakeTheSettingsOfAMethod) {
   EXPECT_EQ(std::count(cap.begin(), cap.end(), PluginKind::kOptimizer), 0);
   const std::vector<PluginKind> mops = ProgramSearchNeeds(ParameterSource::kInitialGuess);
   EXPECT_EQ(std::count(mops.begin(), mops.end(), PluginKind::kOptimizer), 1);
+}
+
+
+// The fallback's measure of the screen: Spearman's rank correlation of screened and validated
+// costs — 1 when the screen ranks as the validation does, whatever the offset, -1 reversed, ties at
+// their average rank, NaN without spread.
+TEST(ScreenRankCorrelation, MeasuresHowTheScreenRanksTheValidatedCandidates) {
+  auto records = [](std::vector<std::pair<double, double>> costs) {
+    std::vector<ValidationRecord> r;
+    for (std::size_t i = 0; i < costs.size(); ++i) r.push_back({static_cast<std::int64_t>(i), costs[i].first, costs[i].second});
+    return r;
+  };
+  EXPECT_DOUBLE_EQ(ScreenRankCorrelation(records({{0.9, 1.26}, {1.9, 2.29}, {1.1, 1.5}, {1.4, 1.8}})), 1.0);
+  EXPECT_DOUBLE_EQ(ScreenRankCorrelation(records({{0.1, 40}, {0.2, 30}, {0.3, 20}})), -1.0);
+  // Ranks (0, 1, 2, 3) against (1.5, 0, 3, 1.5): covariance 1.5, variances 5 and 4.5.
+  EXPECT_NEAR(ScreenRankCorrelation(records({{1, 7}, {2, 5}, {3, 9}, {4, 7}})), 1.5 / std::sqrt(5 * 4.5), 1e-12);
+  EXPECT_TRUE(std::isnan(ScreenRankCorrelation(records({{0.1, 1e8}, {0.2, 1e8}, {0.3, 1e8}}))));
+  EXPECT_TRUE(std::isnan(ScreenRankCorrelation(records({{0.1, 3}}))));
+  EXPECT_TRUE(std::isnan(ScreenRankCorrelation({})));
 }
 
 }  // namespace

@@ -76,6 +76,11 @@ struct ValidationRecord {
   double screened = 0, validated = 0;
 };
 
+/// Spearman's rank correlation of the candidates' screened and validated costs (ties get their
+/// average rank): how well the screen ranks what the validation sees. NaN when either has no spread
+/// (fewer than two candidates, or all equal).
+double ScreenRankCorrelation(const std::vector<ValidationRecord>& records);
+
 struct AttemptSummary {
   int number = 0;
   std::string status = "not_run";  ///< ok, llm_error, no_code, program_error, stopped
@@ -97,6 +102,7 @@ struct AttemptSummary {
   /// With a fallback: the screened evaluations before it (-1: the screen decided to the end) and
   /// the evaluations in the validation simulator after it.
   std::int64_t fallback_at = -1, fallback_evaluations = 0;
+  double screen_correlation = NAN;  ///< the rank correlation last used to decide the fallback
   std::string program;   ///< the code extracted from the reply ("" when it had none)
   std::string feedback;  ///< the message sent to the LLM after this attempt ("" when none)
   std::string picture;   ///< the picture of its best outcome in the run directory ("" when none)
