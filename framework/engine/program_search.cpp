@@ -404,9 +404,11 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         if (run.validate.fallback_after == 0 || refuted < run.validate.fallback_after) return;
         const double rho = ScreenRankCorrelation(attempt.validations);
         fall_back = !(rho >= run.validate.fallback_correlation);
-        LogInfo("attempt " + std::to_string(a) + ": validation round " + std::to_string(refuted) +
-                " refuted the screen; rank correlation of the validated candidates " + ShortNumberText(rho) +
-                (fall_back ? ": falling back to the validation simulator" : ": the screen goes on"));
+        if (fall_back || refuted == run.validate.fallback_after) {  // the decision's first verdict, and a change
+          LogInfo("attempt " + std::to_string(a) + ": validation round " + std::to_string(refuted) +
+                  " refuted the screen; rank correlation of the validated candidates " + ShortNumberText(rho) +
+                  (fall_back ? ": falling back to the validation simulator" : ": the screen goes on"));
+        }
         attempt.screen_correlation = rho;
       };
       const MinimizeResult r =
