@@ -22,3 +22,6 @@ run:
   # candidates solved before it. Seeds 1-5 of the three tasks: 13 of 15 succeeded warm, 14 cold
   # (environments/push/README.md).
   warm_start: false
+  # With a validation simulator (run.validate.simulator), the top candidates are validated every 3
+  # generations too, so that a screen which misranks them is left early (run.validate.fallback_after).
+  validate: {every: 3}

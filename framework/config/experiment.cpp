@@ -401,10 +401,10 @@ void ValidateSettings::Declare(OptionsDeclaration<ValidateSettings>& d) {
         "the end of each attempt. A candidate is validated once.")
       .InRange(0, 1000000);
   d.Add("fallback_after", &ValidateSettings::fallback_after,
-        "When this many validation rounds have refuted the screen (its best meets the target, no validated candidate "
-        "does) and the screen misranks the validated candidates (fallback_correlation), the optimiser starts again at "
-        "the best validated candidate and spends the rest of the attempt's budget in the validation simulator. 0: "
-        "never (the screen decides every candidate to the end).")
+        "When this many validation rounds (every 'every' batches, and each batch once the screen's best meets the "
+        "target) have left the target unmet and the screen misranks the validated candidates (fallback_correlation), "
+        "the optimiser starts again at the best validated candidate and spends the rest of the attempt's budget in the "
+        "validation simulator. 0: never (the screen decides every candidate to the end).")
       .InRange(0, 1000000);
   d.Add("fallback_correlation", &ValidateSettings::fallback_correlation,
         "The fallback happens only while Spearman's rank correlation between the screened and the validated costs of "

@@ -379,34 +379,35 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
       // Validated, the verdict is the validation's: the screen's target alone does not stop it.
       if (settings.stop_at_target && !validator) problem.target = target;
       bool validated_target = false;
-      int refuted = 0;  // validation rounds in which the screen's best met the target and no validated one did
+      int unmet = 0;  // validation rounds after which no validated candidate met the target
       bool fall_back = false;
       const BatchStop until = [&]() -> std::optional<StopReason> {
         if (validated_target) {
           return StopReason{"validated_target", "a validated candidate met the target " + ShortNumberText(target)};
         }
         if (fall_back) {
-          return StopReason{"screen_refuted", std::to_string(refuted) +
-                                                  " validation rounds refuted the screen's candidates that met the target, "
-                                                  "and the screen misranks the validated ones"};
+          return StopReason{"screen_refuted", std::to_string(unmet) +
+                                                  " validation rounds met no target and the screen misranks the "
+                                                  "validated candidates"};
         }
         return std::nullopt;
       };
-      // One validation round after a batch; counts it when it refutes the screen's verdict, and
-      // decides the fallback when the screen also ranks the validated candidates wrongly.
-      auto validate_round = [&](const Optimizer& o) {
+      // One validation round after a batch (the periodic one, or the screen's best at the target):
+      // from the `fallback_after`-th that leaves the target unmet, the fallback is decided by how the
+      // screen ranks the validated candidates.
+      auto validate_round = [&]() {
         const std::size_t before = attempt.validations.size();
         validate();
         if (attempt.validations.size() == before) return;
         for (const ValidationRecord& v : attempt.validations) validated_target |= v.validated <= target;
-        if (validated_target || o.best().value > target) return;
-        ++refuted;
-        if (run.validate.fallback_after == 0 || refuted < run.validate.fallback_after) return;
+        if (validated_target) return;
+        ++unmet;
+        if (run.validate.fallback_after == 0 || unmet < run.validate.fallback_after) return;
         const double rho = ScreenRankCorrelation(attempt.validations);
         fall_back = !(rho >= run.validate.fallback_correlation);
-        if (fall_back || refuted == run.validate.fallback_after) {  // the decision's first verdict, and a change
-          LogInfo("attempt " + std::to_string(a) + ": validation round " + std::to_string(refuted) +
-                  " refuted the screen; rank correlation of the validated candidates " + ShortNumberText(rho) +
+        if (fall_back || unmet == run.validate.fallback_after) {  // the decision's first verdict, and a change
+          LogInfo("attempt " + std::to_string(a) + ": validation round " + std::to_string(unmet) +
+                  " met no target; rank correlation of the validated candidates " + ShortNumberText(rho) +
                   (fall_back ? ": falling back to the validation simulator" : ": the screen goes on"));
         }
         attempt.screen_correlation = rho;
@@ -415,9 +416,9 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
           Minimize(*optimizer, problem, root.Derive(static_cast<std::uint64_t>(a)), evaluate, evaluator, run.penalty,
                    [&](const std::vector<Evaluation>& batch, const Optimizer& o) {
                      keep(batch);
-                     if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate_round(o);
+                     if (validator && run.validate.every > 0 && ++batches % run.validate.every == 0) validate_round();
                      // Only the top candidates not validated yet.
-                     if (validator && settings.stop_at_target && o.best().value <= target) validate_round(o);
+                     if (validator && settings.stop_at_target && o.best().value <= target) validate_round();
                      progress.Update("attempt " + std::to_string(a) + ": " + std::to_string(o.evaluations()) + "/" +
                                      std::to_string(problem.budget) + " evaluations, best " +
                                      ShortNumberText(o.best().value));
@@ -441,9 +442,9 @@ MethodResult RunProgramSearch(MethodContext& context, const ProgramSearchSetting
         for (const Evaluation& v : validated_evaluations) {
           if (start_at != nullptr && v.index == start_at->index) problem.x0 = v.x;
         }
-        LogInfo("attempt " + std::to_string(a) + ": the validation simulator refuted the screen " +
-                std::to_string(refuted) + " times; the remaining " + std::to_string(problem.budget - r.evaluations) +
-                " evaluations are spent in it, from the best validated candidate (" +
+        LogInfo("attempt " + std::to_string(a) + ": the screen is no guide (" + std::to_string(unmet) +
+                " validation rounds); the remaining " + std::to_string(problem.budget - r.evaluations) +
+                " evaluations are spent in the validation simulator, from the best validated candidate (" +
                 ShortNumberText(start_at != nullptr ? start_at->validated : NAN) + ")");
         attempt.fallback_at = r.evaluations;
         const std::int64_t offset = r.evaluations;

@@ -76,8 +76,8 @@ struct ValidateSettings {
   std::string simulator;  ///< a preset of configs/simulator; "" = no validation
   int top_k = 3;          ///< distinct best candidates (by the screening cost) validated per attempt
   int every = 0;          ///< also after every this many batches (0: at the end of each attempt only)
-  /// The fallback: once this many validation rounds refuted the screen (its best meets the target,
-  /// no validated candidate does) and the screen ranks the validated candidates no better than
+  /// The fallback: once this many validation rounds (periodic, or at the screen's target) left the
+  /// target unmet and the screen ranks the validated candidates no better than
   /// `fallback_correlation` (Spearman), the attempt's remaining budget is spent in the validation
   /// simulator. 0: never.
   int fallback_after = 3;
