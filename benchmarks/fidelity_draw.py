@@ -145,6 +145,12 @@ def preset_options(name, extra):
     options = dict(preset.get("options") or {})
     if extra:
         options.update(yaml.safe_load(extra) or {})
+    for key, value in options.items():  # PyYAML reads YAML 1.1: 1.0e6 (no sign) is a string to it
+        if isinstance(value, str):
+            try:
+                options[key] = float(value)
+            except ValueError:
+                pass
     return json.dumps(options) if options else ""
 
 
