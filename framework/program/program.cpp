@@ -315,7 +315,7 @@ struct Program::Impl {
           return i;
         }
       }
-      if (static_cast<int>(workers.size()) < std::max(1, spec.max_workers)) {
+      if (static_cast<int>(workers.size()) < std::max(1, spec.max_workers)) {  // within the reserve (Load)
         workers.push_back(std::make_unique<Worker>(spec.limits));
         busy.push_back(true);
         return workers.size() - 1;
@@ -400,6 +400,10 @@ Program::LoadResult Program::Load(const ProgramSpec& spec) {
   impl->load_request =
       json{{"op", "load"}, {"code", spec.code}, {"skills", spec.skills}, {"state", StateJson(spec.state)}, {"limits", limits}}
           .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  // Room for every worker Acquire may add: a call reads workers[i] without the lock while another
+  // thread's Acquire appends, so the vector must never reallocate (it did, under ASan: a SEGV).
+  impl->workers.reserve(static_cast<std::size_t>(std::max(1, spec.max_workers)));
+  impl->busy.reserve(static_cast<std::size_t>(std::max(1, spec.max_workers)));
   impl->workers.push_back(std::make_unique<Worker>(spec.limits));
   impl->busy.push_back(false);
   Worker& first = *impl->workers.front();
