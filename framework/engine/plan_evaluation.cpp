@@ -1,5 +1,6 @@
 #include "mops/plan_evaluation.hpp"
 
+#include <cmath>
 #include <chrono>
 
 #include "mops/error.hpp"
@@ -16,16 +17,28 @@ Eigen::VectorXd LastRow(const Trajectory& t) {
 
 // The first of `warm` whose segment `k` converged on a problem of `problem`'s shape; null: none.
 const SolveResult* WarmSolution(const std::vector<const SegmentSolutions*>& warm, std::size_t k,
-                                const TrajectoryProblem& problem) {
+                                const TrajectoryProblem& problem, const std::vector<double>& signature) {
+  const SolveResult* best = nullptr;
+  double best_distance = INFINITY;
   for (const SegmentSolutions* solutions : warm) {
     if (solutions == nullptr || solutions->size() <= k) continue;
-    const SolveResult& r = (*solutions)[k];
-    if (r.status == SolveStatus::kConverged && r.trajectory.steps == problem.steps() &&
-        r.trajectory.dofs == problem.dofs()) {
-      return &r;
+    const SegmentSolution& s = (*solutions)[k];
+    const SolveResult& r = s.result;
+    if (r.status != SolveStatus::kConverged || r.trajectory.steps != problem.steps() ||
+        r.trajectory.dofs != problem.dofs()) {
+      continue;
+    }
+    double d = INFINITY;  // another size: ranked by the order of `warm` only
+    if (s.signature.size() == signature.size()) {
+      d = 0;
+      for (std::size_t i = 0; i < signature.size(); ++i) d += (s.signature[i] - signature[i]) * (s.signature[i] - signature[i]);
+    }
+    if (best == nullptr || d < best_distance) {
+      best = &r;
+      best_distance = d;
     }
   }
-  return nullptr;
+  return best;
 }
 
 }  // namespace
@@ -80,11 +93,14 @@ PlanEvaluation EvaluatePlan(const PlanPipeline& p, const std::vector<Action>& ac
     segment.problem.set_q_start(segment.start == SegmentStart::kPlanned ? planned_end : state->q());
     e.trajectory.dt = segment.problem.dt();
     t = Clock::now();
-    const SolveResult* from = WarmSolution(warm, solutions->size(), segment.problem);
+    std::vector<double> signature = segment.problem.Signature();
+    const SolveResult* from = WarmSolution(warm, solutions->size(), segment.problem, signature);
     const WarmStart warm_start = from ? WarmStart::From(*from) : WarmStart{};
-    solutions->push_back(p.solver.Solve(segment.problem, from ? &warm_start : nullptr, stop.Within(p.solve_time_s)));
-    const SolveResult& r = solutions->back();
-    solution_values += static_cast<std::int64_t>(r.trajectory.q.size() + r.multipliers.size());
+    solutions->push_back({p.solver.Solve(segment.problem, from ? &warm_start : nullptr, stop.Within(p.solve_time_s)),
+                          std::move(signature)});
+    const SolveResult& r = solutions->back().result;
+    solution_values += static_cast<std::int64_t>(r.trajectory.q.size() + r.multipliers.size() +
+                                                  solutions->back().signature.size());
     e.solve_s += Since(t);
     e.solve_iterations += r.iterations;
     e.max_violation = std::max({e.max_violation, r.max_eq_violation, r.max_ineq_violation});

@@ -352,6 +352,14 @@ void TrajectoryProblem::ResetGuess() {
   custom_guess_ = false;
 }
 
+std::vector<double> TrajectoryProblem::Signature() const {
+  std::vector<double> s(q_start_.data(), q_start_.data() + q_start_.size());
+  for (const Objective& o : objectives_) {
+    for (Eigen::Index i = 0; i < o.target.size(); ++i) s.push_back(o.scale * o.target[i]);
+  }
+  return s;
+}
+
 void TrajectoryProblem::set_q_start(const Eigen::VectorXd& q_start) {
   if (q_start.size() != robot_->dofs()) {
     throw UsageError("TrajectoryProblem::set_q_start: " + std::to_string(q_start.size()) + " values, the robot has " +

@@ -48,6 +48,7 @@ struct AulaOptions {
   bool warm_start = true;
   WarmPenalty warm_penalty = WarmPenalty::kInitial;
   bool warm_multipliers = true;
+  int warm_restart_after = 3;
   bool limits_as_bounds = true;
   bool bounds_line_search = false;
   double trust_region_radius = 1e6;
@@ -128,6 +129,12 @@ struct AulaOptions {
           "false: every solve starts cold.");
     d.Add("warm_multipliers", &AulaOptions::warm_multipliers,
           "Take a warm start's multipliers too (false: its trajectory only, multipliers from zero).");
+    d.Add("warm_restart_after", &AulaOptions::warm_restart_after,
+          "A warm-started solve that has not converged after this many outer iterations starts again cold (the "
+          "problem's initial guess, zero multipliers, mu0) within the same solve: a warm start from a problem "
+          "too far away, or from another basin, then costs at most these iterations instead of a long penalty "
+          "ramp or an infeasible stall that the cold solve would not have had. 0: never.")
+        .InRange(0, 1000);
     d.Add("warm_penalty", &AulaOptions::warm_penalty, {{"initial", WarmPenalty::kInitial}, {"final", WarmPenalty::kFinal}},
           "The penalty a warm-started solve begins with: initial (mu0, as a cold solve) or final (the one "
           "the warm start's solve ended at, with its multipliers: a solution of a nearby problem is then "
@@ -584,7 +591,27 @@ class Aula final : public TrajectorySolver {
     double best_violation = INFINITY;
     int stalled = 0;
     int iterations = 0;
-    for (int outer = 0; outer < options_.max_outer; ++outer) {
+    bool warm_now = warm_x;  // a warm start that has not been given up
+    for (int outer = 0, since_start = 0; since_start < options_.max_outer; ++outer, ++since_start) {
+      if (warm_now && options_.warm_restart_after > 0 && since_start == options_.warm_restart_after) {
+        // The warm start did not pay: start again from the problem's own initial guess, cold.
+        warm_now = false;
+        since_start = 0;
+        const Trajectory& guess = problem.initial_guess();
+        std::copy(guess.q.begin(), guess.q.end(), x.q.begin());
+        for (int t = 0; t < problem.steps(); ++t) {
+          for (int i = 0; i < problem.dofs(); ++i) {
+            const double lo = ceres_problem.GetParameterLowerBound(x.row(t), i);
+            const double hi = ceres_problem.GetParameterUpperBound(x.row(t), i);
+            x.row(t)[i] = std::clamp(x.row(t)[i], lo, hi);
+          }
+        }
+        std::fill(multipliers.begin(), multipliers.end(), 0.0);
+        state.mu = options_.mu0;
+        previous_violation = INFINITY;
+        best_violation = INFINITY;
+        stalled = 0;
+      }
       if (stop_condition.StopRequested()) {
         Finish(problem, x, SolveStatus::kTimeLimit,
                stop_condition.Cancelled() ? "stopped" : "time limit reached", iterations, result);

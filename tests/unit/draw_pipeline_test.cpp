@@ -85,6 +85,37 @@ TEST(DrawPipeline, SegmentSolutionsWarmStartANearbyPlan) {
   EXPECT_EQ(EvaluatePlan(capped, StarPlan(), env->InitialScene(), 1e10).solutions, nullptr);
 }
 
+// Each segment starts from the warm solution whose problem is nearest its own (by signature), not
+// from the first one given: a far plan's solutions listed first change nothing.
+TEST(DrawPipeline, EachSegmentStartsFromTheNearestProblemsSolution) {
+  auto env = Make<Environment>("draw");
+  auto aula = Make<TrajectorySolver>("aula");
+  auto kinematic = Make<Simulator>("kinematic");
+  auto star = Make<Task>("star");
+  const PlanPipeline pipeline{*env, *aula, *kinematic, *star};
+  auto shifted = [](double dx) {
+    std::vector<Action> plan = StarPlan();
+    for (Action& a : plan) {
+      a.params[0] = std::get<double>(a.params[0]) + dx;
+      a.params[2] = std::get<double>(a.params[2]) + dx;
+    }
+    return plan;
+  };
+  const PlanEvaluation base = EvaluatePlan(pipeline, StarPlan(), env->InitialScene(), 1e10);
+  const PlanEvaluation far = EvaluatePlan(pipeline, shifted(0.05), env->InitialScene(), 1e10);
+  ASSERT_NE(base.solutions, nullptr);
+  ASSERT_NE(far.solutions, nullptr);
+  const std::vector<Action> nearby = shifted(0.003);
+  const PlanEvaluation from_base = EvaluatePlan(pipeline, nearby, env->InitialScene(), 1e10, {}, {base.solutions.get()});
+  const PlanEvaluation from_far = EvaluatePlan(pipeline, nearby, env->InitialScene(), 1e10, {}, {far.solutions.get()});
+  const PlanEvaluation both =
+      EvaluatePlan(pipeline, nearby, env->InitialScene(), 1e10, {}, {far.solutions.get(), base.solutions.get()});
+  ASSERT_TRUE(both.error.empty()) << both.error;
+  EXPECT_NE(from_far.solve_iterations, from_base.solve_iterations);
+  EXPECT_EQ(both.solve_iterations, from_base.solve_iterations);
+  EXPECT_EQ(both.cost.total, from_base.cost.total);
+}
+
 TEST(DrawPipeline, OutOfBoardAndMalformedActionsAreNamed) {
   auto env = Make<Environment>("draw");
   std::vector<Action> plan = StarPlan();

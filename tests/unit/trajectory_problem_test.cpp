@@ -194,5 +194,27 @@ TEST(TrajectoryProblem, ValidatesObjectivesAndEvaluates) {
   EXPECT_EQ(TrajectoryProblem::StepOfPhase(0.8, 32), 25);
 }
 
+// The signature is q_start, then every target times its objective's scale (none for "smooth").
+TEST(TrajectoryProblem, SignatureIsTheStartAndTheScaledTargets) {
+  const auto robot = Panda();
+  Eigen::VectorXd home(7);
+  home << 0, -0.5, 0, -2, 0, 2, -0.5;
+  TrajectoryProblem p(robot, Base(), home, 10, 0.1);
+  p.AddCost("smooth", features::Acceleration(7), 0, 9);
+  Eigen::VectorXd target = home;
+  target[0] = 0.3;
+  p.AddEq("reach", features::JointPosition(7), 9, 9, 2, target);
+  const std::vector<double> s = p.Signature();
+  ASSERT_EQ(s.size(), 14u);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(s[i], home[i]);
+    EXPECT_EQ(s[7 + i], 2 * target[i]);
+  }
+  Eigen::VectorXd moved = home;
+  moved[3] = -1.9;
+  p.set_q_start(moved);
+  EXPECT_EQ(p.Signature()[3], -1.9);
+}
+
 }  // namespace
 }  // namespace mops

@@ -17,7 +17,7 @@ namespace mops {
 
 class Outcome;  // mops/environment.hpp
 class Scene;    // mops/scene.hpp
-struct SolveResult;  // mops/trajectory_solver.hpp
+struct SegmentSolution;  // mops/plan_evaluation.hpp
 
 /// Everything one evaluation produced, as one value (the best one is kept, never recomputed).
 /// A plain objective fills index, x, value, ok, error and seconds; a plan evaluation the rest.
@@ -39,7 +39,7 @@ struct Evaluation {
   std::shared_ptr<const Outcome> outcome;   ///< the environment's outcome; null when nothing ran
   std::shared_ptr<const Scene> final_scene; ///< the scene after the rollout; null when nothing ran
   /// Each solved segment's result (a later evaluation's warm start); null when nothing was solved.
-  std::shared_ptr<const std::vector<SolveResult>> solutions;
+  std::shared_ptr<const std::vector<SegmentSolution>> solutions;
 };
 
 /// One candidate's evaluation. `index` is the candidate's global evaluation number, so an

@@ -32,8 +32,14 @@ struct PlanPipeline {
   std::int64_t max_kept_solution_values = std::int64_t{1} << 20;
 };
 
+/// One segment's solve and the signature of the problem it solved (TrajectoryProblem::Signature).
+struct SegmentSolution {
+  SolveResult result;
+  std::vector<double> signature;
+};
+
 /// The solves of a plan evaluation's segments, in order: what a later evaluation warm-starts from.
-using SegmentSolutions = std::vector<SolveResult>;
+using SegmentSolutions = std::vector<SegmentSolution>;
 
 struct PlanEvaluation {
   CompileResult compile;
@@ -58,8 +64,10 @@ struct PlanEvaluation {
 /// environment and the task then see what was executed. A plan that does not compile gets no
 /// rollout or outcome, `error` says why and `cost.total` is `compile_failure_cost`.
 ///
-/// `warm`: earlier evaluations' solutions, nearest first. Segment k's solve starts from the first
-/// of them whose segment k converged on a problem of the same shape (steps and joints); none: cold.
+/// `warm`: earlier evaluations' solutions, nearest first. Segment k's solve starts from the one of
+/// them whose segment k converged on a problem of the same shape (steps and joints) with the
+/// signature nearest to its own (squared Euclidean; ties, and signatures of another size, by the
+/// order of `warm`); none: cold.
 PlanEvaluation EvaluatePlan(const PlanPipeline& pipeline, const std::vector<Action>& actions, const Scene& scene,
                             double compile_failure_cost, const StopCondition& stop = {},
                             const std::vector<const SegmentSolutions*>& warm = {});

@@ -144,6 +144,11 @@ class TrajectoryProblem {
 
   ProblemEvaluation Evaluate(const Trajectory& x) const;
 
+  /// What tells this problem apart from others of its shape, as numbers: q_start, then every
+  /// objective's target times its scale (in the units of its rows). Two problems' signatures are
+  /// comparable (the host picks warm starts by their distance) when their sizes match.
+  std::vector<double> Signature() const;
+
  private:
   std::shared_ptr<const RobotModel> robot_;
   Pose base_;

@@ -135,5 +135,30 @@ TEST(Aula, WarmStartFromANearbySolution) {
   EXPECT_EQ(longer_warm.cost, longer_cold.cost);
 }
 
+// A warm start that does not pay (here: multipliers far from the problem's, so the first outer
+// iterations cannot meet the tolerance) is given up after warm_restart_after outer iterations:
+// the solve starts again cold and ends exactly where the cold solve ends, with the warm
+// iterations added. With warm_restart_after: 0 it keeps the warm start.
+TEST(Aula, AWarmStartThatDoesNotPayRestartsCold) {
+  const TrajectoryProblem p = MakeBenchmarkProblem("push");
+  const SolveResult cold = SolveWith(p, "{}");
+  ASSERT_EQ(cold.status, SolveStatus::kConverged) << cold.message;
+  SolveResult bad = cold;
+  for (double& m : bad.multipliers) m = m >= 0 ? m + 1e4 : m - 1e4;
+  const WarmStart from_bad = WarmStart::From(bad);
+  const ConfigNode restart = ParseYaml("{warm_restart_after: 1}", "aula_test.yaml");
+  const SolveResult restarted =
+      testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &restart, OptionsContext{})->Solve(p, &from_bad);
+  ASSERT_EQ(restarted.status, SolveStatus::kConverged) << restarted.message;
+  EXPECT_GT(restarted.iterations, cold.iterations);
+  EXPECT_EQ(restarted.cost, cold.cost);
+  EXPECT_EQ(MaxDifference(restarted.trajectory, cold.trajectory), 0);
+
+  const ConfigNode never = ParseYaml("{warm_restart_after: 0}", "aula_test.yaml");
+  const SolveResult kept =
+      testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &never, OptionsContext{})->Solve(p, &from_bad);
+  EXPECT_GT(MaxDifference(kept.trajectory, cold.trajectory), 0);
+}
+
 }  // namespace
 }  // namespace mops
