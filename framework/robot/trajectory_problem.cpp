@@ -434,30 +434,51 @@ const double* TrajectoryProblem::Configuration(const Trajectory& x, int t) const
 }
 
 ProblemEvaluation TrajectoryProblem::Evaluate(const Trajectory& x) const {
+  // Step-major, so the features of one step reuse its forward kinematics (RobotModel::Chain's
+  // cache); each objective's cost is summed over its steps in order, then the objectives in order.
   ProblemEvaluation e;
-  for (const Objective& o : objectives_) {
-    const int d = o.feature->dimension();
-    Eigen::VectorXd value(d);
-    for (int t = o.first_step; t <= o.last_step; ++t) {
+  std::vector<double> costs(objectives_.size(), 0.0);
+  int max_dimension = 0;
+  for (const Objective& o : objectives_) max_dimension = std::max({max_dimension, o.feature->dimension(), o.rows()});
+  Eigen::VectorXd value(max_dimension), r(max_dimension);
+  for (int t = 0; t < steps_; ++t) {
+    for (std::size_t oi = 0; oi < objectives_.size(); ++oi) {
+      const Objective& o = objectives_[oi];
+      if (t < o.first_step || t > o.last_step) continue;
+      const int d = o.feature->dimension();
       const double* q[3];
       for (int k = 0; k <= o.feature->order(); ++k) q[k] = Configuration(x, t - o.feature->order() + k);
       o.feature->Evaluate(q, dt_, value.data(), nullptr);
-      Eigen::VectorXd r = o.target.size() ? Eigen::VectorXd(value - o.target) : value;
-      if (o.projection.size()) r = o.projection * r;
-      r *= o.scale;
-      if (!r.allFinite()) e.finite = false;
+      auto v = value.head(d);
+      if (o.target.size()) v -= o.target;
+      const int m = o.rows();
+      auto rows = r.head(m);
+      if (o.projection.size()) {
+        rows.noalias() = o.projection * v;
+      } else {
+        rows = v;
+      }
+      rows *= o.scale;
+      if (!rows.allFinite()) e.finite = false;
       switch (o.type) {
-        case ObjectiveType::kCost: e.cost += r.squaredNorm(); break;
-        case ObjectiveType::kEq: e.max_eq_violation = std::max(e.max_eq_violation, r.cwiseAbs().maxCoeff()); break;
-        case ObjectiveType::kIneq: e.max_ineq_violation = std::max(e.max_ineq_violation, r.maxCoeff()); break;
+        case ObjectiveType::kCost: costs[oi] += rows.squaredNorm(); break;
+        case ObjectiveType::kEq: e.max_eq_violation = std::max(e.max_eq_violation, rows.cwiseAbs().maxCoeff()); break;
+        case ObjectiveType::kIneq: e.max_ineq_violation = std::max(e.max_ineq_violation, rows.maxCoeff()); break;
       }
     }
   }
+  for (double c : costs) e.cost += c;
   return e;
 }
 
 TermEvaluator::TermEvaluator(const TrajectoryProblem& problem, int objective, int step)
-    : problem_(&problem), objective_(&problem.objectives().at(static_cast<std::size_t>(objective))), step_(step) {
+    : problem_(&problem),
+      objective_(&problem.objectives().at(static_cast<std::size_t>(objective))),
+      objective_index_(objective),
+      step_(step) {
+  order_ = objective_->feature->order();
+  dofs_ = problem.dofs();
+  rows_ = objective_->rows();
   const int order = objective_->feature->order();
   const int d = objective_->feature->dimension(), n = problem.dofs();
   for (int k = 0; k <= order; ++k) {
@@ -467,6 +488,21 @@ TermEvaluator::TermEvaluator(const TrajectoryProblem& problem, int objective, in
     feature_jac_[k].resize(static_cast<std::size_t>(d * n));
   }
   value_.resize(d);
+}
+
+void TermEvaluator::Rebind(const TrajectoryProblem& problem) {
+  // The old problem may be gone: compare with what the evaluator was built for.
+  const Objective* o = objective_index_ < static_cast<int>(problem.objectives().size())
+                           ? &problem.objectives()[static_cast<std::size_t>(objective_index_)]
+                           : nullptr;
+  if (o == nullptr || problem.dofs() != dofs_ || o->feature->order() != order_ ||
+      o->feature->dimension() != static_cast<int>(value_.size()) || o->rows() != rows_ || step_ < o->first_step ||
+      step_ > o->last_step) {
+    throw UsageError("TermEvaluator::Rebind: objective " + std::to_string(objective_index_) +
+                     " of the new problem does not have the shape of the old one");
+  }
+  problem_ = &problem;
+  objective_ = o;
 }
 
 bool TermEvaluator::Evaluate(const double* const* q, double* rows, double* const* jacobians) const {

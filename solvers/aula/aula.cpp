@@ -15,6 +15,8 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -58,6 +60,7 @@ struct AulaOptions {
   double inequality_margin = 1e-3;
   bool speculative_jacobians = true;
   bool condense_linear_costs = true;
+  bool reuse_problems = true;
 
   static void Declare(OptionsDeclaration<AulaOptions>& d) {
     d.Add("tolerance", &AulaOptions::tolerance,
@@ -120,6 +123,10 @@ struct AulaOptions {
           "least-squares term of n rows per step (a banded Cholesky factor of their Hessian) when they have "
           "more rows than that, e.g. a velocity and an acceleration cost: same steps, less linear algebra "
           "(push benchmark: 18% fewer instructions).");
+    d.Add("reuse_problems", &AulaOptions::reuse_problems,
+          "Keep the Ceres problem a solve builds (its residual blocks over the trajectory) and, on the same "
+          "thread, point it at the next problem of the same shape instead of building another: the same "
+          "solve, bit for bit, without the construction. false: every solve builds its own.");
     d.Add("jacobi_scaling", &AulaOptions::jacobi_scaling,
           "Scale the columns of the Jacobian (Ceres' jacobi_scaling); the joint-space columns are alike, so "
           "off is measured a little faster.");
@@ -167,6 +174,11 @@ class ObjectiveBlock final : public ceres::CostFunction {
 
   const TermEvaluator& term() const { return term_; }
   const Eigen::VectorXd& rows() const { return rows_; }
+  /// The same objective and step of another problem of this one's shape; forgets the cache.
+  void Rebind(const TrajectoryProblem& p) {
+    term_.Rebind(p);
+    cache_valid_ = false;
+  }
   /// The rows at `q` (one configuration per term step), without the AL transform.
   bool Rows(double const* const* q) const { return EvaluateTerm(q, false); }
 
@@ -370,18 +382,24 @@ class CondensedBlock final : public ceres::CostFunction {
  public:
   CondensedBlock(const CondensedCosts& costs, int t, int steps) : n_(static_cast<int>(costs.c[t].size())) {
     set_num_residuals(n_);
+    for (int k = 0; k <= costs.width && t + k < steps; ++k) mutable_parameter_block_sizes()->push_back(n_);
+    Set(costs, t);
+  }
+  /// Step t's rows of other condensed costs of the same shape.
+  void Set(const CondensedCosts& costs, int t) {
     c_.assign(costs.c[t].data(), costs.c[t].data() + n_);
-    for (int k = 0; k <= costs.width && t + k < steps; ++k) {
-      mutable_parameter_block_sizes()->push_back(n_);
+    nonzeros_.clear();
+    blocks_.resize(parameter_block_sizes().size());
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
       const Eigen::MatrixXd& R = costs.R[static_cast<std::size_t>(t) * (costs.width + 1) + k];
-      std::vector<double> dense(static_cast<std::size_t>(n_) * n_);
+      std::vector<double>& dense = blocks_[k];
+      dense.resize(static_cast<std::size_t>(n_) * n_);
       for (int i = 0; i < n_; ++i) {
         for (int j = 0; j < n_; ++j) {
           dense[static_cast<std::size_t>(i) * n_ + j] = R(i, j);
           if (R(i, j) != 0) nonzeros_.push_back({static_cast<int>(k), i, j, R(i, j)});
         }
       }
-      blocks_.push_back(std::move(dense));
     }
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
@@ -415,6 +433,7 @@ class ConstantBlock final : public ceres::CostFunction {
     set_num_residuals(1);
     mutable_parameter_block_sizes()->push_back(n);
   }
+  void set_value(double value) { value_ = value; }
   bool Evaluate(double const* const*, double* residuals, double** jacobians) const override {
     residuals[0] = value_;
     if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + parameter_block_sizes()[0], 0.0);
@@ -454,114 +473,143 @@ class SmallDecreaseStop final : public ceres::IterationCallback {
   double gradient_ = 0;
 };
 
+// What a solve builds from its problem's shape: the Ceres problem over the trajectory's steps,
+// its residual blocks and the storage they point at. A thread keeps its last few (Aula::DoSolve)
+// and rebinds one to the next problem of the same shape instead of building it again: the blocks
+// are the same, only the problem they read (targets, start, scales) changes.
+struct Workspace {
+  std::uint64_t owner = 0;   // the Aula instance: its options decide what is built
+  std::vector<long> shape;   // ShapeOf
+  bool in_use = false;
+  Trajectory x;              // the parameter blocks' storage
+  std::vector<double> multipliers;
+  SolveState state;
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<ObjectiveBlock*> blocks;  // owned by problem
+  std::vector<const ObjectiveBlock*> constrained;
+  std::vector<double*> constrained_multipliers;
+  std::vector<CondensedBlock*> condensed;  // one per step when the linear costs are condensed
+  ConstantBlock* constant = nullptr;
+};
+
+constexpr std::size_t kKeptWorkspaces = 4;
+constexpr long kMaxKeptValues = 1 << 16;  // larger problems (a hostile plan's) are not kept
+
+std::vector<std::unique_ptr<Workspace>>& ThreadWorkspaces() {
+  thread_local std::vector<std::unique_ptr<Workspace>> workspaces;
+  return workspaces;
+}
+
+std::uint64_t NextAulaId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next++;
+}
+
+// How a problem's objectives become blocks, decided once per solve.
+struct Layout {
+  std::vector<bool> as_bounds, skip;
+  std::vector<Eigen::VectorXd> lower, upper;  // per objective kept as bounds
+  std::vector<int> linear_costs;
+  bool condense = false;
+  CondensedCosts condensed;
+  std::size_t total_rows = 0;  // multipliers
+};
+
+std::vector<long> ShapeOf(const TrajectoryProblem& problem, const Layout& layout) {
+  std::vector<long> shape = {problem.steps(), problem.dofs(), layout.condense ? 1 : 0,
+                             layout.condense && layout.condensed.constant > 0 ? 1 : 0, layout.condensed.width};
+  for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
+    const Objective& o = problem.objectives()[oi];
+    shape.insert(shape.end(), {static_cast<long>(o.type), o.first_step, o.last_step, o.rows(), o.feature->order(),
+                               o.feature->dimension(), layout.as_bounds[oi] ? 1 : 0, layout.skip[oi] ? 1 : 0});
+  }
+  return shape;
+}
+
 class Aula final : public TrajectorySolver {
  public:
-  explicit Aula(const AulaOptions& options) : options_(options) {}
+  explicit Aula(const AulaOptions& options) : options_(options), id_(NextAulaId()) {}
 
  protected:
   void DoSolve(const TrajectoryProblem& problem, const WarmStart* warm, const StopCondition& stop_condition,
                SolveResult* result) const override {
     const bool warm_x = options_.warm_start && warm && warm->trajectory &&
                         warm->trajectory->steps == problem.steps() && warm->trajectory->dofs == problem.dofs();
-    Trajectory x = warm_x ? *warm->trajectory : problem.initial_guess();
-    SolveState state;
+    const Layout layout = LayOut(problem);
+    const std::vector<long> shape = ShapeOf(problem, layout);
+
+    // This thread's workspace of this shape, else a new one (kept unless the cache is off).
+    std::vector<std::unique_ptr<Workspace>>& kept = ThreadWorkspaces();
+    std::unique_ptr<Workspace> fresh;
+    Workspace* found = nullptr;
+    if (options_.reuse_problems) {
+      for (std::size_t i = 0; i < kept.size(); ++i) {
+        if (kept[i]->owner == id_ && !kept[i]->in_use && kept[i]->shape == shape) {
+          std::rotate(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(i),
+                      kept.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+          found = kept.front().get();
+          break;
+        }
+      }
+    }
+    const Trajectory& start = warm_x ? *warm->trajectory : problem.initial_guess();
+    if (found) {
+      std::copy(start.q.begin(), start.q.end(), found->x.q.begin());
+      found->x.dt = start.dt;
+      Rebind(problem, layout, found);
+    } else {
+      fresh = std::make_unique<Workspace>();
+      fresh->owner = id_;
+      fresh->shape = shape;
+      fresh->x = start;
+      Build(problem, layout, fresh.get());
+      found = fresh.get();
+      if (options_.reuse_problems && static_cast<long>(problem.steps()) * problem.dofs() <= kMaxKeptValues) {
+        bool any_in_use = false;
+        for (const auto& w : kept) any_in_use = any_in_use || w->in_use;
+        if (!any_in_use) {  // a solve inside a solve (not done today) keeps its own
+          kept.insert(kept.begin(), std::move(fresh));
+          if (kept.size() > kKeptWorkspaces) kept.pop_back();
+        }
+      }
+    }
+    Workspace& ws = *found;
+    ws.in_use = true;
+    struct Release {
+      Workspace* w;
+      ~Release() { w->in_use = false; }
+    } release{&ws};
+
+    Trajectory& x = ws.x;
+    ceres::Problem& ceres_problem = *ws.problem;
+    SolveState& state = ws.state;
     state.mu = options_.mu0;
     state.speculative_jacobians = options_.speculative_jacobians;
     state.inequality_margin = options_.inequality_margin;
     state.problem = &problem;
-
-    // Multipliers: one per row of every constrained (objective, step).
-    std::size_t total_rows = 0;
-    for (const Objective& o : problem.objectives()) {
-      if (o.type != ObjectiveType::kCost)
-        total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
-    }
-    std::vector<double> multipliers(total_rows, 0.0);
-    if (warm_x && options_.warm_multipliers && warm->multipliers && warm->multipliers->size() == total_rows) {
-      multipliers = *warm->multipliers;
+    std::vector<double>& multipliers = ws.multipliers;
+    std::fill(multipliers.begin(), multipliers.end(), 0.0);
+    if (warm_x && options_.warm_multipliers && warm->multipliers && warm->multipliers->size() == multipliers.size()) {
+      std::copy(warm->multipliers->begin(), warm->multipliers->end(), multipliers.begin());
       if (options_.warm_penalty == WarmPenalty::kFinal && warm->penalty > 0)
         state.mu = std::min(warm->penalty, options_.mu_max);
     }
-
-    ceres::Problem::Options problem_options;
-    problem_options.enable_fast_removal = false;
-    ceres::Problem ceres_problem(problem_options);
-    for (int t = 0; t < problem.steps(); ++t) ceres_problem.AddParameterBlock(x.row(t), problem.dofs());
-    std::vector<const ObjectiveBlock*> constrained;
-    std::vector<double*> constrained_multipliers;
-    std::vector<bool> as_bounds(problem.objectives().size(), false);
+    // Joint limits become bounds of the variables (Ceres projects its steps onto them): exact, and
+    // no rows in the linear systems.
     for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
+      if (!layout.as_bounds[oi]) continue;
       const Objective& o = problem.objectives()[oi];
-      Eigen::VectorXd lower, upper;
-      if (options_.limits_as_bounds && o.type == ObjectiveType::kIneq && o.scale > 0 &&
-          o.target.size() == 0 && o.projection.size() == 0 && o.feature->JointBounds(&lower, &upper)) {
-        // Joint limits become bounds of the variables (Ceres projects its steps onto them): exact, and
-        // no rows in the linear systems.
-        as_bounds[oi] = true;
-        for (int t = o.first_step; t <= o.last_step; ++t) {
-          for (int i = 0; i < problem.dofs(); ++i) {
-            double& v = x.row(t)[i];
-            v = std::clamp(v, lower[i], upper[i]);
-            ceres_problem.SetParameterLowerBound(x.row(t), i, lower[i]);
-            ceres_problem.SetParameterUpperBound(x.row(t), i, upper[i]);
-          }
+      for (int t = o.first_step; t <= o.last_step; ++t) {
+        for (int i = 0; i < problem.dofs(); ++i) {
+          double& v = x.row(t)[i];
+          v = std::clamp(v, layout.lower[oi][i], layout.upper[oi][i]);
+          ceres_problem.SetParameterLowerBound(x.row(t), i, layout.lower[oi][i]);
+          ceres_problem.SetParameterUpperBound(x.row(t), i, layout.upper[oi][i]);
         }
       }
     }
-    // Linear cost terms with more rows than the n per step of their condensed form are condensed.
-    std::vector<int> linear_costs;
-    long linear_rows = 0;
-    for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
-      const Objective& o = problem.objectives()[oi];
-      if (o.type != ObjectiveType::kCost || !o.feature->linear()) continue;
-      linear_costs.push_back(static_cast<int>(oi));
-      linear_rows += static_cast<long>(o.rows()) * (o.last_step - o.first_step + 1);
-    }
-    CondensedCosts condensed;
-    const bool condense = options_.condense_linear_costs &&
-                          linear_rows > static_cast<long>(problem.dofs()) * problem.steps() &&
-                          CondenseLinearCosts(problem, linear_costs, &condensed);
-    std::vector<bool> skip = as_bounds;
-    if (condense) {
-      for (int oi : linear_costs) skip[oi] = true;
-      if (condensed.constant > 0) {
-        ceres_problem.AddResidualBlock(new ConstantBlock(std::sqrt(condensed.constant), problem.dofs()),
-                                       nullptr, x.row(0));
-      }
-    }
-    // Step-major order: Ceres evaluates blocks in the order they were added, so the features of
-    // one step run one after another and share its forward kinematics (RobotModel::Chain's cache).
-    std::size_t used = 0;
-    for (int t = 0; t < problem.steps(); ++t) {
-      if (condense) {
-        auto* block = new CondensedBlock(condensed, t, problem.steps());
-        std::vector<double*> params;
-        for (int k = 0; k < static_cast<int>(block->parameter_block_sizes().size()); ++k)
-          params.push_back(x.row(t + k));
-        ceres_problem.AddResidualBlock(block, nullptr, params);
-      }
-      for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
-        const Objective& o = problem.objectives()[oi];
-        if (skip[oi] || t < o.first_step || t > o.last_step) continue;
-        double* mult = nullptr;
-        if (o.type != ObjectiveType::kCost) {
-          mult = multipliers.data() + used;
-          used += static_cast<std::size_t>(o.rows());
-        }
-        auto* block = new ObjectiveBlock(problem, static_cast<int>(oi), t, &state, mult);
-        std::vector<double*> params;
-        for (int s : block->term().steps()) params.push_back(x.row(s));
-        if (params.empty()) {
-          delete block;  // depends on the fixed prefix only
-          continue;
-        }
-        ceres_problem.AddResidualBlock(block, nullptr, params);
-        if (mult) {
-          constrained.push_back(block);
-          constrained_multipliers.push_back(mult);
-        }
-      }
-    }
+    const std::vector<const ObjectiveBlock*>& constrained = ws.constrained;
+    const std::vector<double*>& constrained_multipliers = ws.constrained_multipliers;
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
@@ -615,7 +663,7 @@ class Aula final : public TrajectorySolver {
       if (stop_condition.StopRequested()) {
         Finish(problem, x, SolveStatus::kTimeLimit,
                stop_condition.Cancelled() ? "stopped" : "time limit reached", iterations, result);
-        result->multipliers = std::move(multipliers);
+        result->multipliers = multipliers;
         result->penalty = state.mu;
         return;
       }
@@ -659,7 +707,7 @@ class Aula final : public TrajectorySolver {
       }
       if (violation <= options_.tolerance) {
         Finish(problem, x, SolveStatus::kConverged, "", iterations, result);
-        result->multipliers = std::move(multipliers);
+        result->multipliers = multipliers;
         result->penalty = state.mu;
         return;
       }
@@ -683,6 +731,94 @@ class Aula final : public TrajectorySolver {
   }
 
  private:
+  // Which objectives become bounds, which linear costs are condensed, and into what.
+  Layout LayOut(const TrajectoryProblem& problem) const {
+    Layout l;
+    const std::size_t count = problem.objectives().size();
+    l.as_bounds.assign(count, false);
+    l.lower.resize(count);
+    l.upper.resize(count);
+    long linear_rows = 0;
+    for (std::size_t oi = 0; oi < count; ++oi) {
+      const Objective& o = problem.objectives()[oi];
+      if (o.type != ObjectiveType::kCost)
+        l.total_rows += static_cast<std::size_t>(o.rows() * (o.last_step - o.first_step + 1));
+      if (options_.limits_as_bounds && o.type == ObjectiveType::kIneq && o.scale > 0 && o.target.size() == 0 &&
+          o.projection.size() == 0 && o.feature->JointBounds(&l.lower[oi], &l.upper[oi])) {
+        l.as_bounds[oi] = true;
+      }
+      // Linear cost terms with more rows than the n per step of their condensed form are condensed.
+      if (o.type == ObjectiveType::kCost && o.feature->linear()) {
+        l.linear_costs.push_back(static_cast<int>(oi));
+        linear_rows += static_cast<long>(o.rows()) * (o.last_step - o.first_step + 1);
+      }
+    }
+    l.condense = options_.condense_linear_costs && linear_rows > static_cast<long>(problem.dofs()) * problem.steps() &&
+                 CondenseLinearCosts(problem, l.linear_costs, &l.condensed);
+    l.skip = l.as_bounds;
+    if (l.condense) {
+      for (int oi : l.linear_costs) l.skip[oi] = true;
+    }
+    return l;
+  }
+
+  // The Ceres problem of `problem` over ws->x, which holds the start trajectory.
+  void Build(const TrajectoryProblem& problem, const Layout& layout, Workspace* ws) const {
+    ceres::Problem::Options problem_options;
+    problem_options.enable_fast_removal = false;
+    ws->problem = std::make_unique<ceres::Problem>(problem_options);
+    ceres::Problem& ceres_problem = *ws->problem;
+    Trajectory& x = ws->x;
+    ws->multipliers.assign(layout.total_rows, 0.0);
+    for (int t = 0; t < problem.steps(); ++t) ceres_problem.AddParameterBlock(x.row(t), problem.dofs());
+    if (layout.condense && layout.condensed.constant > 0) {
+      ws->constant = new ConstantBlock(std::sqrt(layout.condensed.constant), problem.dofs());
+      ceres_problem.AddResidualBlock(ws->constant, nullptr, x.row(0));
+    }
+    // Step-major order: Ceres evaluates blocks in the order they were added, so the features of
+    // one step run one after another and share its forward kinematics (RobotModel::Chain's cache).
+    std::size_t used = 0;
+    for (int t = 0; t < problem.steps(); ++t) {
+      if (layout.condense) {
+        auto* block = new CondensedBlock(layout.condensed, t, problem.steps());
+        std::vector<double*> params;
+        for (int k = 0; k < static_cast<int>(block->parameter_block_sizes().size()); ++k)
+          params.push_back(x.row(t + k));
+        ceres_problem.AddResidualBlock(block, nullptr, params);
+        ws->condensed.push_back(block);
+      }
+      for (std::size_t oi = 0; oi < problem.objectives().size(); ++oi) {
+        const Objective& o = problem.objectives()[oi];
+        if (layout.skip[oi] || t < o.first_step || t > o.last_step) continue;
+        double* mult = nullptr;
+        if (o.type != ObjectiveType::kCost) {
+          mult = ws->multipliers.data() + used;
+          used += static_cast<std::size_t>(o.rows());
+        }
+        auto* block = new ObjectiveBlock(problem, static_cast<int>(oi), t, &ws->state, mult);
+        std::vector<double*> params;
+        for (int s : block->term().steps()) params.push_back(x.row(s));
+        if (params.empty()) {
+          delete block;  // depends on the fixed prefix only
+          continue;
+        }
+        ceres_problem.AddResidualBlock(block, nullptr, params);
+        ws->blocks.push_back(block);
+        if (mult) {
+          ws->constrained.push_back(block);
+          ws->constrained_multipliers.push_back(mult);
+        }
+      }
+    }
+  }
+
+  // Points a workspace built for a problem of this shape at `problem`.
+  static void Rebind(const TrajectoryProblem& problem, const Layout& layout, Workspace* ws) {
+    for (ObjectiveBlock* block : ws->blocks) block->Rebind(problem);
+    for (std::size_t t = 0; t < ws->condensed.size(); ++t) ws->condensed[t]->Set(layout.condensed, static_cast<int>(t));
+    if (ws->constant) ws->constant->set_value(std::sqrt(layout.condensed.constant));
+  }
+
   void Finish(const TrajectoryProblem& problem, Trajectory x, SolveStatus status, std::string message,
               int iterations, SolveResult* result) const {
     const ProblemEvaluation e = problem.Evaluate(x);
@@ -700,6 +836,7 @@ class Aula final : public TrajectorySolver {
   }
 
   AulaOptions options_;
+  std::uint64_t id_;
 };
 
 }  // namespace

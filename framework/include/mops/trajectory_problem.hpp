@@ -179,9 +179,17 @@ class TermEvaluator {
   /// entries, when not wanted) gets rows() x n, row-major. Returns false when anything is not finite.
   bool Evaluate(const double* const* q, double* rows, double* const* jacobians) const;
 
+  /// Points the evaluator at the same objective and step of `problem`, which must have this one's
+  /// shape (the same steps, joints and objectives' dimensions, orders and windows): for a solver
+  /// that keeps its evaluators from one problem to the next of that shape. Throws UsageError when
+  /// the objective does not match.
+  void Rebind(const TrajectoryProblem& problem);
+
  private:
   const TrajectoryProblem* problem_;
   const Objective* objective_;
+  int objective_index_;
+  int order_ = 0, dofs_ = 0, rows_ = 0;  // of the objective it was built for
   int step_;
   std::vector<int> steps_;
   bool variable_[3] = {false, false, false};

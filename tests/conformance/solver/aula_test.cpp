@@ -160,5 +160,36 @@ TEST(Aula, AWarmStartThatDoesNotPayRestartsCold) {
   EXPECT_GT(MaxDifference(kept.trajectory, cold.trajectory), 0);
 }
 
+// A solver keeps the Ceres problem of its last shapes and points it at the next problem of the
+// same shape: each solve is the one a new problem gives, bit for bit, cold or warm, whatever the
+// problems solved before it.
+TEST(Aula, ReusedProblemsSolveAsNewOnes) {
+  for (const char* name : {"push", "surface_line", "keyframes"}) {
+    const TrajectoryProblem a = MakeBenchmarkProblem(name);
+    TrajectoryProblem b = a;
+    Eigen::VectorXd q = b.q_start();
+    q.array() += 0.02;
+    b.set_q_start(q);
+    const TrajectoryProblem other = MakeBenchmarkProblem(name, a.steps() + 3);
+    const ConfigNode on = ParseYaml("{reuse_problems: true}", "aula_test.yaml");
+    const ConfigNode off = ParseYaml("{reuse_problems: false}", "aula_test.yaml");
+    const auto reusing = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &on, OptionsContext{});
+    const auto building = testing::BuiltinRegistry().Create<TrajectorySolver>("aula", &off, OptionsContext{});
+    const SolveResult first = reusing->Solve(a);
+    reusing->Solve(other);
+    const WarmStart from_first = WarmStart::From(first);
+    for (const WarmStart* warm : {static_cast<const WarmStart*>(nullptr), &from_first}) {
+      const SolveResult reused = reusing->Solve(b, warm);
+      const SolveResult built = building->Solve(b, warm);
+      ASSERT_EQ(built.status, SolveStatus::kConverged) << name << ": " << built.message;
+      EXPECT_EQ(reused.status, built.status) << name;
+      EXPECT_EQ(reused.iterations, built.iterations) << name;
+      EXPECT_EQ(reused.cost, built.cost) << name;
+      EXPECT_EQ(reused.multipliers, built.multipliers) << name;
+      EXPECT_EQ(MaxDifference(reused.trajectory, built.trajectory), 0) << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mops
