@@ -20,6 +20,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
+#include <thread>
 #include <regex>
 
 #include "mops/error.hpp"
@@ -51,6 +52,7 @@ class Worker {
 
   bool alive() const { return pid_ > 0; }
   int template_version = -1;
+  bool loaded = false;  // the program is loaded (Start clears it)
   /// The last binary reply (a plan), moved out.
   std::string TakeRaw() { return std::move(raw_); }
 
@@ -104,6 +106,7 @@ class Worker {
     fcntl(err_, F_SETFL, O_NONBLOCK);
     stderr_tail_.clear();
     template_version = -1;
+    loaded = false;
     return {};
   }
 
@@ -337,8 +340,11 @@ struct Program::Impl {
     Worker& w = *workers[i];
     if (!w.alive()) {
       if (ProgramError e = w.Start()) return e;
+    }
+    if (!w.loaded) {
       json reply;
       if (ProgramError e = w.Call(load_request, "loading the program", &reply)) return e;
+      w.loaded = true;
     }
     std::string tree_copy;
     int version;
@@ -411,6 +417,16 @@ Program::LoadResult Program::Load(const ProgramSpec& spec) {
     result.error = e;
     return result;
   }
+  // The other workers start now too, so their interpreters start while the first loads the
+  // program (a start-up is ~0.2 s, a call ~0.2 ms), not inside the first calls that need them;
+  // the first call to each loads it. On this thread: a worker dies with the thread that spawned
+  // it (the sandbox's parent-death signal). One that fails to start is started again by its first
+  // call, which reports why.
+  for (int i = 1; i < spec.max_workers; ++i) {
+    impl->workers.push_back(std::make_unique<Worker>(spec.limits));
+    impl->busy.push_back(false);
+    impl->workers.back()->Start();
+  }
   json reply;
   if (ProgramError e = first.Call(impl->load_request, "loading the program", &reply)) {
     result.error = e;
@@ -421,6 +437,7 @@ Program::LoadResult Program::Load(const ProgramSpec& spec) {
       if (f.is_string() && impl->functions.size() < 1000) impl->functions.push_back(protocol::Capped(f.get<std::string>(), 200));
     }
   }
+  first.loaded = true;
   first.template_version = 0;
   result.program.reset(new Program(std::move(impl)));
   return result;

@@ -2,10 +2,14 @@
 // hostile programs are stopped with a clear message while the host carries on.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <latch>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -346,6 +350,52 @@ TEST(HostileOutput, IsCapped) {
   ASSERT_FALSE(plan.error) << plan.error.message;
   EXPECT_EQ(plan.output.size(), 65536u);
   EXPECT_TRUE(plan.output_truncated);
+}
+
+// Child processes of this process (from /proc/<pid>/stat's parent field).
+int ChildProcesses() {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::isdigit(static_cast<unsigned char>(name[0]))) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    const std::size_t close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 1));
+    std::string state;
+    long parent = 0;
+    rest >> state >> parent;
+    if (parent == static_cast<long>(getpid())) ++count;
+  }
+  return count;
+}
+
+// Every worker is spawned at Load, so their interpreters start together instead of inside the
+// first calls that need them; concurrent calls are served by them, none started again.
+TEST(ProgramWorkers, AllStartAtLoadAndServeConcurrentCalls) {
+  const int before = ChildProcesses();
+  Program::LoadResult r = Program::Load(ProgramSpec{
+      "def gen_plan(s):\n  return [Action('draw_line', [Action.__init__.__globals__['_os'].getpid(), 0, 0, 0])]\n",
+      DrawState(), {"draw_line"}, {}, 3});
+  ASSERT_FALSE(r.error) << r.error.message;
+  EXPECT_EQ(ChildProcesses() - before, 3);
+  std::vector<PlanResult> plans(3);
+  std::vector<std::thread> calls;
+  std::latch together(3);
+  for (int i = 0; i < 3; ++i) {
+    calls.emplace_back([&, i] {
+      together.arrive_and_wait();
+      plans[i] = r.program->Plan({}, ParamPassing::kNone);
+    });
+  }
+  for (std::thread& t : calls) t.join();
+  for (const PlanResult& p : plans) {
+    ASSERT_FALSE(p.error) << p.error.message;
+    ASSERT_EQ(p.actions.size(), 1u);
+  }
+  EXPECT_EQ(ChildProcesses() - before, 3) << "no worker was started again";
 }
 
 TEST(HostileExit, AKilledWorkerIsReplacedOnTheNextCall) {
