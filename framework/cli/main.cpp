@@ -1,4 +1,5 @@
 // The mops command line: plugins, describe, validate, run, bench.
+#include <malloc.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -254,6 +255,11 @@ int Run(const GlobalFlags& flags, const std::string& file, const std::vector<std
 int main(int argc, char** argv) {
   using namespace mops;
   using namespace mops::cli;
+  // Freed memory stays with the process (up to 256 MB at the top of a heap) instead of going back
+  // to the kernel after every solve: with two or more evaluation threads each give-back
+  // (madvise/munmap of a thread's heap) interrupts the other cores to flush their TLBs, which
+  // made every solve ~6 % slower with 2 workers here (benchmarks/evaluations.py; README there).
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   // A run of a local sweep ends with its sweep: SIGTERM when the parent dies (the run's handler
   // then stops it between evaluations and records it as failed).
   if (const char* parent = std::getenv("MOPS_SWEEP_PARENT"); parent != nullptr && *parent) {
