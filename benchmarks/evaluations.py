@@ -21,6 +21,7 @@ around each run). Instructions (callgrind) are the host process only, per evalua
 difference of two budgets, so start-up and plugin loading cancel out.
 """
 import argparse
+import csv
 import json
 import os
 import resource
@@ -83,8 +84,12 @@ def run(mops, config, args, out):
     with open(os.path.join(out, "result.json")) as f:
         result = json.load(f)
     attempt = result["per_attempt"][0]
+    with open(os.path.join(out, "evaluations.csv")) as f:
+        rows = list(csv.DictReader(f))
     return {"wall": wall, "cpu": cpu, "attempt_wall": attempt["wall_s"], "evals": attempt["evaluations"],
-            "best": result["best_cost"], "seconds_in": attempt["seconds_in"]}
+            "best": result["best_cost"], "seconds_in": attempt["seconds_in"],
+            "in_evaluations": sum(float(r["seconds"]) for r in rows),
+            "iterations": sum(int(r["solve_iterations"]) for r in rows)}
 
 
 def callgrind_instructions(mops, config, args, out):
@@ -141,7 +146,9 @@ def main():
                           f"(process {m['wall']:.2f} s), CPU {per * 1e3:.2f} ms/evaluation = {per / m['loop']:.4f} of "
                           f"the fixed loop ({m['loop']:.3f} s), best cost {m['best']:.6g}; in: program "
                           f"{s['program']:.2f} s, solver {s['solver']:.2f} s, simulator {s['simulator']:.2f} s, "
-                          f"cost {s['cost']:.2f} s")
+                          f"cost {s['cost']:.2f} s; evaluations took {m['in_evaluations']:.2f} s of thread time "
+                          f"({m['in_evaluations'] / (w * m['attempt_wall']):.0%} of {w} worker(s) x attempt wall), "
+                          f"{m['iterations']} solver iterations")
                 by_workers[w] = kept[""]
                 if a.versus:
                     cpu = [v["cpu"] / b["cpu"] for b, v in zip(runs[""], runs[" versus"])]

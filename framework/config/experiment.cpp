@@ -439,10 +439,12 @@ void RunSettings::Declare(OptionsDeclaration<RunSettings>& d) {
       .Above(0);
   d.Add("simulate_time_s", &RunSettings::simulate_time_s, "Wall-time limit of one simulation (null: none).").Above(0);
   d.Add("warm_start", &RunSettings::warm_start,
-        "Start every segment's trajectory solve from the solution (and multipliers) of the same segment of the "
-        "nearest candidate (Euclidean, in the optimiser's parameters) of the previous batch, instead of the "
-        "problem's initial guess. Deterministic for any number of workers: a batch only sees batches that are "
-        "complete. The solver decides what it uses (aula: warm_start, warm_penalty). false: every solve cold.");
+        "Start every segment's trajectory solve from the solution (and multipliers) of the same segment of a "
+        "candidate of the previous batch (or the best so far): the one whose segment problem is nearest "
+        "(TrajectoryProblem::Signature: start configuration and scaled targets), instead of the problem's "
+        "initial guess. Deterministic for any number of workers: a batch only sees batches that are complete. "
+        "The solver decides what it uses (aula: warm_start, warm_penalty, warm_restart_after). false: every "
+        "solve cold.");
   d.Add("screen", &RunSettings::screen, "The screening stage: the simulator every candidate is scored in.");
   d.Add("validate", &RunSettings::validate, "The validation stage (off unless validate.simulator names a preset).");
   d.Add("time_limit_s", &RunSettings::time_limit_s,

@@ -102,7 +102,7 @@ struct RunSettings {
   double solve_time_s = 10;    ///< wall-time limit of one trajectory solve
   std::optional<double> simulate_time_s;  ///< wall-time limit of one simulation (null: none)
   std::optional<double> time_limit_s;     ///< wall-time limit of the whole run (null: none)
-  bool warm_start = true;  ///< segment solves start from the nearest candidate of the previous batch
+  bool warm_start = true;  ///< segment solves start from the nearest segment of the previous batch
   ScreenSettings screen;
   ValidateSettings validate;
   static void Declare(OptionsDeclaration<RunSettings>& d);
