@@ -10,6 +10,7 @@ feedback, no stop at the target, so every run evaluates the same program the sam
     /usr/bin/python3 benchmarks/evaluations.py                      # draw_star and push_line
     /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --evals 1000 --repeats 3
     /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --callgrind
+    /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --callgrind --callgrind-budgets 13,1000
     /usr/bin/python3 benchmarks/evaluations.py --tasks draw_star --workers 1 --repeats 3 \
         --versus run.validate.simulator=simbody --versus run.validate.top_k=5   # what validation costs
 
@@ -113,6 +114,10 @@ def main():
     ap.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     ap.add_argument("--repeats", type=int, default=1, help="runs per task and worker count (the median is kept)")
     ap.add_argument("--callgrind", action="store_true", help="also count instructions per evaluation (1 worker)")
+    ap.add_argument("--callgrind-budgets", default="",
+                    help="the two budgets whose difference callgrind counts, e.g. 13,1000 (a whole attempt: "
+                         "what a full run costs; ~8 min for draw_star); default evals/20,evals/10 (the first "
+                         "generations only, where warm starts save least)")
     ap.add_argument("--mops", default=os.path.join(ROOT, "build", "bin", "mops"))
     ap.add_argument("--set", action="append", default=[], help="an extra override, key=value (repeatable)")
     ap.add_argument("--versus", action="append", default=[],
@@ -162,6 +167,8 @@ def main():
                               f"{by_workers[1]['attempt_wall'] / by_workers[w]['attempt_wall']:.2f}x (attempt wall)")
             if a.callgrind:
                 small, large = max(2, evals // 20), max(4, evals // 10)
+                if a.callgrind_budgets:
+                    small, large = (int(v) for v in a.callgrind_budgets.split(","))
                 counts = [callgrind_instructions(a.mops, config, overrides(transcript, n, 1, a.set),
                                                  os.path.join(tmp, f"{task}_cg{n}")) for n in (small, large)]
                 print(f"{task} instructions per evaluation (host process, callgrind, budgets {small} and {large}): "
