@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Two runs of the same sweep side by side (e.g. before and after a change): per group of runs,
-successes and the median best cost of each, and the ratio of the medians.
+successes and the median best cost of each, the ratio of the medians, the ratio of the geometric
+means and a two-sided permutation test of the mean log best cost (p; 20000 relabellings, seeded):
+whether a change of the medians is more than the seeds' spread.
 
     /usr/bin/python3 benchmarks/compare_sweeps.py SWEEP_DIR_BEFORE SWEEP_DIR_AFTER
 
@@ -8,7 +10,9 @@ A group is the runs with the same config apart from the seed (as `mops report` g
 sweep's group values, read from each run's overrides.yaml, minus `seed`.
 """
 import json
+import math
 import os
+import random
 import statistics
 import sys
 
@@ -37,11 +41,28 @@ def groups(sweep):
     return out
 
 
+def log_costs(runs):
+    return [math.log(max(c, 1e-300)) for _, c, _ in runs if math.isfinite(c)]
+
+
+def permutation_p(x, y, relabellings=20000):
+    """Two-sided p of the difference of the means of x and y (NaN unless both have 2+ values)."""
+    if len(x) < 2 or len(y) < 2:
+        return float("nan")
+    observed = abs(statistics.mean(x) - statistics.mean(y))
+    pooled, k, rng, hits = x + y, len(x), random.Random(1), 0
+    for _ in range(relabellings):
+        rng.shuffle(pooled)
+        if abs(statistics.mean(pooled[:k]) - statistics.mean(pooled[k:])) >= observed - 1e-12:
+            hits += 1
+    return hits / relabellings
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     a, b = groups(sys.argv[1]), groups(sys.argv[2])
-    print(f"{'group':<62} {'success':>9} {'median best cost':>24} {'ratio':>7} {'wall s':>15}")
+    print(f"{'group':<62} {'success':>9} {'median best cost':>24} {'ratio':>7} {'geo':>7} {'p':>5} {'wall s':>15}")
     for key in sorted(set(a) | set(b)):
         ra, rb = a.get(key, []), b.get(key, [])
         sa, sb = sum(s for s, _, _ in ra), sum(s for s, _, _ in rb)
@@ -50,8 +71,11 @@ def main():
         wa = sum(w for _, _, w in ra)
         wb = sum(w for _, _, w in rb)
         ratio = mb / ma if ma else float("nan")
+        la, lb = log_costs(ra), log_costs(rb)
+        geo = math.exp(statistics.mean(lb) - statistics.mean(la)) if la and lb else float("nan")
+        p = permutation_p(la, lb)
         print(f"{key[:62]:<62} {sa:>2}/{len(ra):<2}{sb:>3}/{len(rb):<2} {ma:>11.4g} {mb:>11.4g} {ratio:>7.3f} "
-              f"{wa:>7.0f} {wb:>7.0f}")
+              f"{geo:>7.3f} {p:>5.2f} {wa:>7.0f} {wb:>7.0f}")
 
 
 if __name__ == "__main__":
