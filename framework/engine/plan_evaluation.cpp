@@ -15,7 +15,8 @@ Eigen::VectorXd LastRow(const Trajectory& t) {
   return Eigen::Map<const Eigen::VectorXd>(t.row(t.steps - 1), t.dofs);
 }
 
-// The first of `warm` whose segment `k` converged on a problem of `problem`'s shape; null: none.
+// Of `warm`, the solution of segment `k` that converged on a problem of `problem`'s shape with the
+// signature nearest `signature` (ties and other sizes: the first in `warm`); null: none.
 const SolveResult* WarmSolution(const std::vector<const SegmentSolutions*>& warm, std::size_t k,
                                 const TrajectoryProblem& problem, const std::vector<double>& signature) {
   const SolveResult* best = nullptr;

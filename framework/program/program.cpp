@@ -20,7 +20,6 @@
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
-#include <thread>
 #include <regex>
 
 #include "mops/error.hpp"
