@@ -26,6 +26,15 @@ PluginPtr<I> Make(const std::string& name, const std::string& yaml = "{}") {
   return BuiltinRegistry().Create<I>(name, &options, OptionsContext{});
 }
 
+// The real plugins of one star evaluation: draw, aula, kinematic, star.
+struct StarPipeline {
+  PluginPtr<Environment> env = Make<Environment>("draw");
+  PluginPtr<TrajectorySolver> aula = Make<TrajectorySolver>("aula");
+  PluginPtr<Simulator> kinematic = Make<Simulator>("kinematic");
+  PluginPtr<Task> star = Make<Task>("star");
+  PlanPipeline pipeline{*env, *aula, *kinematic, *star};
+};
+
 TEST(DrawPipeline, TheRecordedStarScoresAsTheReferenceSaysAndIsReallyDrawn) {
   auto env = Make<Environment>("draw");
   auto env_commanded = Make<Environment>("draw", "{stroke_source: commanded}");
@@ -60,11 +69,9 @@ TEST(DrawPipeline, TheRecordedStarScoresAsTheReferenceSaysAndIsReallyDrawn) {
 // from them needs fewer solver iterations and draws the same number of strokes; solutions over
 // the pipeline's cap are not kept.
 TEST(DrawPipeline, SegmentSolutionsWarmStartANearbyPlan) {
-  auto env = Make<Environment>("draw");
-  auto aula = Make<TrajectorySolver>("aula");
-  auto kinematic = Make<Simulator>("kinematic");
-  auto star = Make<Task>("star");
-  const PlanPipeline pipeline{*env, *aula, *kinematic, *star};
+  const StarPipeline plugins;
+  const PlanPipeline& pipeline = plugins.pipeline;
+  const Environment* env = plugins.env.get();
   const PlanEvaluation base = EvaluatePlan(pipeline, StarPlan(), env->InitialScene(), 1e10);
   ASSERT_TRUE(base.error.empty()) << base.error;
   ASSERT_NE(base.solutions, nullptr);
@@ -88,11 +95,9 @@ TEST(DrawPipeline, SegmentSolutionsWarmStartANearbyPlan) {
 // Each segment starts from the warm solution whose problem is nearest its own (by signature), not
 // from the first one given: a far plan's solutions listed first change nothing.
 TEST(DrawPipeline, EachSegmentStartsFromTheNearestProblemsSolution) {
-  auto env = Make<Environment>("draw");
-  auto aula = Make<TrajectorySolver>("aula");
-  auto kinematic = Make<Simulator>("kinematic");
-  auto star = Make<Task>("star");
-  const PlanPipeline pipeline{*env, *aula, *kinematic, *star};
+  const StarPipeline plugins;
+  const PlanPipeline& pipeline = plugins.pipeline;
+  const Environment* env = plugins.env.get();
   auto shifted = [](double dx) {
     std::vector<Action> plan = StarPlan();
     for (Action& a : plan) {

@@ -377,7 +377,7 @@ int ChildProcesses() {
 TEST(ProgramWorkers, AllStartAtLoadAndServeConcurrentCalls) {
   const int before = ChildProcesses();
   Program::LoadResult r = Program::Load(ProgramSpec{
-      "def gen_plan(s):\n  return [Action('draw_line', [Action.__init__.__globals__['_os'].getpid(), 0, 0, 0])]\n",
+      "def gen_plan(s):\n  return [Action('draw_line', [0, 0, 0, 0])]\n",
       DrawState(), {"draw_line"}, {}, 3});
   ASSERT_FALSE(r.error) << r.error.message;
   EXPECT_EQ(ChildProcesses() - before, 3);
